@@ -1,0 +1,116 @@
+"""The time history every model returns, and its CSV/TSV/NPZ files.
+
+Channel names and meanings are shared by all models, so results of different models
+can be compared column by column.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+
+from hoistcore.errors import HoistError
+
+#: name -> (unit, meaning) of the channels every model returns
+CHANNEL_INFO = {
+    "u1": ("m", "dynamic displacement of rope 1 lower end"),
+    "u2": ("m", "dynamic displacement of rope 2 lower end"),
+    "uc": ("m", "dynamic displacement of the conveyance, (u1 + u2) / 2"),
+    "ac": ("m/s^2", "total conveyance acceleration, downward positive"),
+    "T1": ("N", "tension at rope 1 lower end"),
+    "T2": ("N", "tension at rope 2 lower end"),
+}
+REQUIRED = ("t", *CHANNEL_INFO)
+
+
+class Progress(Protocol):
+    """Called by a solver with the simulated time reached, s."""
+
+    def __call__(self, t: float) -> None: ...
+
+
+@dataclass
+class TimeHistory:
+    """Sampled results of one model run.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times, s.
+    channels : dict of str to numpy.ndarray
+        At least the channels of :data:`CHANNEL_INFO`, each sampled at ``t``.
+    meta : dict
+        What produced it: model, settings, scenario name, wall time, ``partial``.
+    fields : dict of str to numpy.ndarray
+        Optional extra arrays (for example the displacement field u_i(x, t));
+        stored only in NPZ files.
+    """
+
+    t: np.ndarray
+    channels: dict[str, np.ndarray]
+    meta: dict[str, Any] = field(default_factory=dict)
+    fields: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.t if name == "t" else self.channels[name]
+
+    @property
+    def partial(self) -> bool:
+        """True when the run stopped early (interrupted or failed) and was kept."""
+        return bool(self.meta.get("partial", False))
+
+    def save(self, path: str | Path) -> Path:
+        """Write to ``path``: .csv or .tsv (header row; metadata in ``<path>.json``) or .npz."""
+        path = Path(path)
+        names = ["t", *self.channels]
+        table = np.column_stack([self[n] for n in names])
+        suffix = path.suffix.lower()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if suffix in (".csv", ".tsv"):
+            sep = "," if suffix == ".csv" else "\t"
+            np.savetxt(path, table, delimiter=sep, header=sep.join(names), comments="", fmt="%.10g")
+            Path(f"{path}.json").write_text(json.dumps(self.meta, indent=2, default=str))
+        elif suffix == ".npz":
+            np.savez_compressed(
+                path,
+                **{n: self[n] for n in names},
+                **{f"field:{k}": v for k, v in self.fields.items()},
+                meta=json.dumps(self.meta, default=str),
+            )
+        else:
+            raise HoistError(f"output file '{path}': must end in .csv, .tsv or .npz")
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> TimeHistory:
+        """Read a file written by :meth:`save` (or any CSV/TSV with the required columns)."""
+        path = Path(path)
+        if not path.is_file():
+            raise HoistError(f"result file '{path}': not found")
+        suffix = path.suffix.lower()
+        if suffix == ".npz":
+            with np.load(path) as data:
+                meta = json.loads(str(data["meta"])) if "meta" in data else {}
+                arrays = {k: data[k] for k in data.files if k != "meta"}
+            fields_ = {k[6:]: v for k, v in arrays.items() if k.startswith("field:")}
+            columns = {k: v for k, v in arrays.items() if not k.startswith("field:")}
+        elif suffix in (".csv", ".tsv"):
+            sep = "," if suffix == ".csv" else "\t"
+            with path.open() as fh:
+                names = fh.readline().strip().split(sep)
+            data = np.loadtxt(path, delimiter=sep, skiprows=1, ndmin=2)
+            columns = {n: data[:, i] for i, n in enumerate(names)}
+            sidecar = Path(f"{path}.json")
+            meta = json.loads(sidecar.read_text()) if sidecar.is_file() else {}
+            fields_ = {}
+        else:
+            raise HoistError(f"result file '{path}': must end in .csv, .tsv or .npz")
+        missing = [n for n in REQUIRED if n not in columns]
+        if missing:
+            raise HoistError(f"result file '{path}': missing columns {', '.join(missing)}")
+        t = columns.pop("t")
+        return cls(t=t, channels=columns, meta=meta, fields=fields_)
