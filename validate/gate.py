@@ -1,0 +1,161 @@
+"""The tolerance check: gated metrics against the bounds of ``[[validate.gate]]``.
+
+Tolerances come only from the scenario or suite file; this module holds no numbers of
+its own. Every gate yields one line with the actual value, the tolerance and the verdict.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from hoistcore.errors import HoistError
+from hoistcore.results import CHANNEL_INFO
+from hoistcore.scenario import CHANNELS, METRICS, Gate, Scenario
+from validate.metrics import FILTERED_CHANNELS, SYMMETRIC_METRICS, Comparison
+
+#: unit of each metric; "channel" means the unit of the channel compared
+METRIC_UNITS = {
+    "rel_l2": "-",
+    "nrmse": "-",
+    "max_error": "channel",
+    "peak_diff": "-",
+    "peak_time_diff": "s",
+    "correlation": "-",
+    "russell_magnitude": "-",
+    "russell_phase": "-",
+    "russell_comprehensive": "-",
+    "dominant_frequency_diff": "Hz",
+}
+
+
+@dataclass(frozen=True)
+class GateResult:
+    """Verdict of one gate.
+
+    Attributes
+    ----------
+    gate : Gate
+        The bound from the file.
+    actual : float
+        The measured metric value (unit per :data:`METRIC_UNITS`).
+    """
+
+    gate: Gate
+    actual: float
+
+    @property
+    def passed(self) -> bool:
+        return self.gate.passes(self.actual)
+
+    @property
+    def verdict(self) -> str:
+        return "PASS" if self.passed else "FAIL"
+
+
+def require_gates(scenario: Scenario) -> None:
+    """Refuse a scenario without tolerances before any model is run.
+
+    Raises
+    ------
+    HoistError
+        If ``scenario`` has no ``[[validate.gate]]`` entry (a check without bounds
+        would always pass, which is worse than no check).
+    """
+    if not scenario.validate.gates:
+        raise HoistError(
+            f"scenario '{scenario.name}' has no [[validate.gate]] entries: add tolerances "
+            "(channel, metric, max or min, reason) to its [validate] table"
+        )
+
+
+def check(comparison: Comparison, gates: tuple[Gate, ...]) -> list[GateResult]:
+    """Evaluate every gate on ``comparison`` (channels not yet computed raise KeyError)."""
+    return [GateResult(g, comparison.value(g.channel, g.metric)) for g in gates]
+
+
+def _unit(metric: str, channel: str) -> str:
+    unit = METRIC_UNITS[metric]
+    return CHANNEL_INFO[channel][0] if unit == "channel" else unit
+
+
+def gate_lines(results: list[GateResult]) -> list[str]:
+    """One line per gate: channel, metric, actual, tolerance, verdict, reason."""
+    header = f"{'channel':<7} {'metric':<24} {'actual':>12} {'tolerance':>12}  verdict  reason"
+    lines = [header, "-" * len(header)]
+    for r in results:
+        g = r.gate
+        unit = _unit(g.metric, g.channel)
+        lines.append(
+            f"{g.channel:<7} {g.metric:<24} {r.actual:>12.5g} {g.tolerance:>12}  "
+            f"{r.verdict:<7}  {g.reason} [{unit}]"
+        )
+    failed = sum(not r.passed for r in results)
+    lines.append(
+        f"{len(results) - failed} of {len(results)} gates passed"
+        + (f"; {failed} FAILED" if failed else "")
+    )
+    return lines
+
+
+def metric_lines(comparison: Comparison) -> list[str]:
+    """The full metric table, metrics as rows and channels as columns, with notes."""
+    channels = [c for c in CHANNELS if c in comparison.metrics]
+    width = 12
+    lines = [
+        f"reference: {comparison.reference_model}; compared: {comparison.other_model}; "
+        f"{comparison.t[0]:g} to {comparison.t[-1]:g} s",
+        f"{'metric':<24}" + "".join(f"{c:>{width}}" for c in channels) + "  unit",
+    ]
+    for metric in METRICS:
+        mark = "" if metric in SYMMETRIC_METRICS else " *"
+        values = "".join(f"{comparison.value(c, metric):>{width}.4g}" for c in channels)
+        lines.append(f"{metric + mark:<24}{values}  {METRIC_UNITS[metric]}")
+    lines.append(
+        "* normalised by the reference model; the other metrics are symmetric. max_error is "
+        "in the channel unit (m, m/s^2, N)."
+    )
+    lines.append(
+        f"{', '.join(FILTERED_CHANNELS)}: dynamic part (rigid-body value subtracted), "
+        f"zero-phase Butterworth low-pass at {comparison.lowpass_hz:g} Hz (-6 dB)."
+    )
+    return lines
+
+
+def write_metric_table(comparison: Comparison, results: list[GateResult], path: Path) -> Path:
+    """Write the metric table as CSV or TSV (by suffix): one row per channel and metric.
+
+    Columns: channel, metric, value, unit, symmetric, tolerance, verdict, reason. Rows
+    without a gate leave the last three empty. MATLAB ``readtable`` and spreadsheet tools
+    read it directly.
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".csv", ".tsv"):
+        raise HoistError(f"metric table '{path}': must end in .csv or .tsv")
+    gated = {(r.gate.channel, r.gate.metric): r for r in results}
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as fh:
+        writer = csv.writer(fh, delimiter="," if suffix == ".csv" else "\t")
+        writer.writerow(
+            ["channel", "metric", "value", "unit", "symmetric", "tolerance", "verdict", "reason"]
+        )
+        for channel, cm in comparison.metrics.items():
+            for metric, value in cm.values.items():
+                r = gated.get((channel, metric))
+                writer.writerow(
+                    [
+                        channel,
+                        metric,
+                        f"{value:.8g}" if np.isfinite(value) else "nan",
+                        _unit(metric, channel),
+                        int(metric in SYMMETRIC_METRICS),
+                        r.gate.tolerance if r else "",
+                        r.verdict if r else "",
+                        r.gate.reason if r else "",
+                    ]
+                )
+    return path

@@ -1,0 +1,408 @@
+"""Agreement metrics between two time histories of the same scenario.
+
+Both results are put on one time grid, the acceleration and tension channels are
+reduced to their dynamic part and low-pass filtered, and every metric of
+:data:`hoistcore.scenario.METRICS` is computed per channel. This module never imports
+matplotlib, so a headless check costs only numpy and scipy.
+
+Conventions
+-----------
+``reference`` is the model named by ``[validate] reference``; asymmetric metrics
+(``rel_l2``, ``nrmse``, ``peak_diff``) are normalised by it. The others do not change
+when the two models swap roles (``russell_magnitude`` only changes sign), which is why
+the shipped gates use them wherever they can.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hoistcore.errors import HoistError
+from hoistcore.results import TimeHistory
+from hoistcore.scenario import CHANNELS, METRICS, Scenario
+
+#: metrics whose value (or magnitude) does not depend on which model is the reference
+SYMMETRIC_METRICS = frozenset(
+    {
+        "max_error",
+        "peak_time_diff",
+        "correlation",
+        "russell_magnitude",
+        "russell_phase",
+        "russell_comprehensive",
+        "dominant_frequency_diff",
+    }
+)
+#: channels compared as deviation from the rigid-body value and through the low-pass
+FILTERED_CHANNELS = ("ac", "T1", "T2")
+#: Butterworth order of each pass of the zero-phase filter
+FILTER_ORDER = 4
+#: windows whose reference energy is below this fraction of the largest one carry
+#: no usable dominant frequency (noise), and get no weight
+QUIET_WINDOW = 0.01
+
+
+# --- signal preparation ---------------------------------------------------------------
+
+
+def common_grid(t_a: np.ndarray, t_b: np.ndarray) -> np.ndarray:
+    """Time grid on the overlap of two sample-time arrays, at the coarser spacing, s.
+
+    Raises
+    ------
+    HoistError
+        If the two runs overlap by fewer than three samples.
+    """
+    start, end = max(t_a[0], t_b[0]), min(t_a[-1], t_b[-1])
+    dt = max(np.median(np.diff(t_a)), np.median(np.diff(t_b)))
+    n = int(np.floor((end - start) / dt + 1e-9)) + 1
+    if n < 3:
+        raise HoistError(
+            f"the two results overlap only from {start:g} s to {end:g} s; nothing to compare"
+        )
+    return start + dt * np.arange(n)
+
+
+def lowpass(x: np.ndarray, dt: float, cutoff_hz: float) -> np.ndarray:
+    """Zero-phase Butterworth low-pass (forward and backward pass, no time shift).
+
+    Each pass is order :data:`FILTER_ORDER`; run twice, the amplitude response is
+    ``1 / (1 + (f / cutoff_hz)^(2 order))``, i.e. exactly 0.5 (-6 dB) at the cut-off and
+    falling at 48 dB per octave above it.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Signal sampled every ``dt``.
+    dt : float
+        Sample interval, s.
+    cutoff_hz : float
+        Cut-off frequency, Hz; must be below the Nyquist frequency 1 / (2 dt).
+    """
+    from scipy.signal import butter, sosfiltfilt
+
+    nyquist = 0.5 / dt
+    if not 0.0 < cutoff_hz < nyquist:
+        raise HoistError(
+            f"low-pass cut-off {cutoff_hz:g} Hz must lie below the Nyquist frequency "
+            f"{nyquist:g} Hz of the {dt:g} s samples"
+        )
+    sos = butter(FILTER_ORDER, cutoff_hz / nyquist, output="sos")
+    return sosfiltfilt(sos, x)
+
+
+def rigid_body_part(scenario: Scenario, t: np.ndarray) -> dict[str, np.ndarray]:
+    """What ac, T1 and T2 would be for rigid ropes: identical in both models by construction.
+
+    The conveyance follows the mean pay-out, so its rigid acceleration is
+    (a_1 + a_2) / 2 (m/s^2, downward positive) and each rope end carries half the
+    suspended weight less its inertia force, (M / 2)(g - (a_1 + a_2) / 2) in N.
+    Comparing what is left isolates the part a model can get wrong; the rigid part
+    (up to 1 m/s^2 and 330 kN) would otherwise dominate every normalised metric.
+    """
+    a = 0.5 * sum(scenario.rope_kinematics(i, t).acceleration for i in range(2))
+    tension = 0.5 * scenario.suspended_mass * (scenario.gravity - a)
+    return {"ac": a, "T1": tension, "T2": tension}
+
+
+def prepare(
+    history: TimeHistory, t: np.ndarray, scenario: Scenario, cutoff_hz: float
+) -> dict[str, np.ndarray]:
+    """Channels of ``history`` interpolated to ``t``, filtered channels made dynamic and smooth.
+
+    Parameters
+    ----------
+    history : TimeHistory
+        One model's result.
+    t : numpy.ndarray
+        Uniform target grid, s.
+    scenario : Scenario
+        Supplies the rigid-body part subtracted from ac, T1, T2.
+    cutoff_hz : float
+        Low-pass cut-off for ac, T1, T2, Hz.
+    """
+    rigid = rigid_body_part(scenario, t)
+    out = {}
+    for name in CHANNELS:
+        x = np.interp(t, history.t, history[name])
+        if name in FILTERED_CHANNELS:
+            x = lowpass(x - rigid[name], t[1] - t[0], cutoff_hz)
+        out[name] = x
+    return out
+
+
+# --- metrics of one channel -------------------------------------------------------------
+
+
+def rel_l2(reference: np.ndarray, other: np.ndarray) -> float:
+    """Relative L2 error ||other - reference|| / ||reference||, dimensionless."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return float(np.linalg.norm(other - reference) / np.linalg.norm(reference))
+
+
+def nrmse(reference: np.ndarray, other: np.ndarray) -> float:
+    """RMS error divided by the reference range max - min, dimensionless."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return float(np.sqrt(np.mean((other - reference) ** 2)) / np.ptp(reference))
+
+
+def max_error(t: np.ndarray, reference: np.ndarray, other: np.ndarray) -> tuple[float, float]:
+    """Largest absolute difference (channel unit) and the time it occurs, s."""
+    k = int(np.argmax(np.abs(other - reference)))
+    return float(abs(other[k] - reference[k])), float(t[k])
+
+
+def peak(t: np.ndarray, x: np.ndarray) -> tuple[float, float]:
+    """Peak magnitude max |x| (channel unit) and its time, s."""
+    k = int(np.argmax(np.abs(x)))
+    return float(abs(x[k])), float(t[k])
+
+
+def correlation(reference: np.ndarray, other: np.ndarray) -> float:
+    """Pearson correlation coefficient, dimensionless (nan for a constant signal)."""
+    a, b = reference - reference.mean(), other - other.mean()
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return float(np.dot(a, b) / np.sqrt(np.dot(a, a) * np.dot(b, b)))
+
+
+def russell(reference: np.ndarray, other: np.ndarray) -> tuple[float, float, float]:
+    """Russell's magnitude, phase and comprehensive error factors (Russell 1997).
+
+    With A = sum other^2, B = sum reference^2 and m = (A - B) / sqrt(A B):
+    RM = sign(m) log10(1 + |m|), RP = arccos(sum other reference / sqrt(A B)) / pi,
+    RC = sqrt(pi / 4 (RM^2 + RP^2)). RM > 0 means ``other`` is the larger signal;
+    RC < 0.15 is commonly called excellent, < 0.28 acceptable.
+    """
+    a, b = float(np.dot(other, other)), float(np.dot(reference, reference))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        norm = np.sqrt(a * b)
+        m = (a - b) / norm
+        p = np.clip(np.dot(other, reference) / norm, -1.0, 1.0)
+    magnitude = float(np.sign(m) * np.log10(1.0 + abs(m)))
+    phase = float(np.arccos(p) / np.pi)
+    return magnitude, phase, float(np.sqrt(np.pi / 4.0 * (magnitude**2 + phase**2)))
+
+
+@dataclass(frozen=True)
+class FrequencyTrack:
+    """Dominant frequency of a signal in sliding windows (half-overlapping).
+
+    Attributes
+    ----------
+    centre : numpy.ndarray
+        Window mid times, s.
+    frequency : numpy.ndarray
+        Dominant (largest spectral peak) frequency in each window, Hz.
+    energy : numpy.ndarray
+        Sum of squares of the detrended signal in each window (channel unit^2).
+    """
+
+    centre: np.ndarray
+    frequency: np.ndarray
+    energy: np.ndarray
+
+
+def dominant_frequency(t: np.ndarray, x: np.ndarray, window_s: float) -> FrequencyTrack:
+    """Track the dominant frequency of ``x`` in windows of ``window_s`` seconds.
+
+    Each window is linearly detrended (the quasi-static drift is not a vibration),
+    Hann-tapered and zero-padded eightfold; the largest peak above the lowest resolvable
+    frequency 1 / window is refined by a parabola through the log-magnitudes, which
+    gives about 1 % of a bin for a clean sine.
+    """
+    dt = t[1] - t[0]
+    n_win = min(max(int(round(window_s / dt)), 8), len(t))
+    hop = max(n_win // 2, 1)
+    n_fft = 1 << int(np.ceil(np.log2(8 * n_win)))
+    freqs = np.fft.rfftfreq(n_fft, dt)
+    lowest = np.searchsorted(freqs, 1.0 / (n_win * dt))
+    taper = np.hanning(n_win)
+    ramp = np.arange(n_win) - 0.5 * (n_win - 1)
+    centres, found, energies = [], [], []
+    for start in range(0, len(t) - n_win + 1, hop):
+        seg = x[start : start + n_win]
+        seg = seg - seg.mean() - ramp * np.dot(ramp, seg) / np.dot(ramp, ramp)
+        spectrum = np.abs(np.fft.rfft(seg * taper, n_fft))
+        k = lowest + int(np.argmax(spectrum[lowest:]))
+        shift = 0.0
+        if 0 < k < len(spectrum) - 1 and spectrum[k] > 0.0:
+            lo, mid, hi = np.log(spectrum[k - 1 : k + 2] + 1e-300)
+            denom = lo - 2.0 * mid + hi
+            shift = 0.5 * (lo - hi) / denom if denom < 0.0 else 0.0
+        centres.append(t[start] + 0.5 * (n_win - 1) * dt)
+        found.append(freqs[k] + shift * (freqs[1] - freqs[0]))
+        energies.append(float(np.dot(seg, seg)))
+    return FrequencyTrack(np.array(centres), np.array(found), np.array(energies))
+
+
+def dominant_frequency_diff(reference: FrequencyTrack, other: FrequencyTrack) -> float:
+    """Mean |f_other - f_reference| over windows, weighted by reference energy, Hz.
+
+    Energy weighting keeps quiet windows (before the first resonance, where the dominant
+    peak is noise) from deciding the result; windows below :data:`QUIET_WINDOW` of the
+    most energetic one are left out.
+    """
+    energy = reference.energy
+    weight = np.where(energy >= QUIET_WINDOW * energy.max(), energy, 0.0)
+    if not weight.sum() > 0.0:
+        return float("nan")
+    return float(np.sum(weight * np.abs(other.frequency - reference.frequency)) / weight.sum())
+
+
+# --- all channels ----------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ChannelMetrics:
+    """All metrics of one channel plus where the extremes occur.
+
+    Attributes
+    ----------
+    channel : str
+        Channel name (see :data:`hoistcore.results.CHANNEL_INFO`).
+    values : dict of str to float
+        Metric name -> value, for every name in :data:`hoistcore.scenario.METRICS`.
+        ``max_error`` is in the channel unit, ``peak_time_diff`` in s,
+        ``dominant_frequency_diff`` in Hz, the rest are dimensionless.
+    max_error_time : float
+        When the largest difference occurs, s.
+    peak_reference, peak_other : tuple of float
+        (max |x|, time in s) of each model.
+    tracks : tuple of FrequencyTrack
+        Dominant-frequency tracks of the reference and the other model.
+    """
+
+    channel: str
+    values: dict[str, float]
+    max_error_time: float
+    peak_reference: tuple[float, float]
+    peak_other: tuple[float, float]
+    tracks: tuple[FrequencyTrack, FrequencyTrack]
+
+
+def channel_metrics(
+    channel: str, t: np.ndarray, reference: np.ndarray, other: np.ndarray, window_s: float
+) -> ChannelMetrics:
+    """Every metric of :data:`hoistcore.scenario.METRICS` for one pair of signals."""
+    err, err_time = max_error(t, reference, other)
+    p_ref, p_oth = peak(t, reference), peak(t, other)
+    magnitude, phase, comprehensive = russell(reference, other)
+    tracks = (
+        dominant_frequency(t, reference, window_s),
+        dominant_frequency(t, other, window_s),
+    )
+    with np.errstate(divide="ignore", invalid="ignore"):
+        peak_diff = abs(p_oth[0] - p_ref[0]) / p_ref[0]
+    values = {
+        "rel_l2": rel_l2(reference, other),
+        "nrmse": nrmse(reference, other),
+        "max_error": err,
+        "peak_diff": float(peak_diff),
+        "peak_time_diff": abs(p_oth[1] - p_ref[1]),
+        "correlation": correlation(reference, other),
+        "russell_magnitude": magnitude,
+        "russell_phase": phase,
+        "russell_comprehensive": comprehensive,
+        "dominant_frequency_diff": dominant_frequency_diff(*tracks),
+    }
+    assert tuple(values) == METRICS, "metric names must follow hoistcore.scenario.METRICS"
+    return ChannelMetrics(channel, values, err_time, p_ref, p_oth, tracks)
+
+
+@dataclass
+class Comparison:
+    """Two model results on one grid, as compared, and their metrics.
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Comparison grid (from ``[validate] t_start`` on), s.
+    reference, other : dict of str to numpy.ndarray
+        The compared signals per channel (ac, T1, T2 as dynamic parts, low-passed).
+    reference_model, other_model : str
+        Model names, e.g. "galerkin" and "lumped".
+    metrics : dict of str to ChannelMetrics
+        Per channel.
+    lowpass_hz : float
+        Cut-off used for :data:`FILTERED_CHANNELS`, Hz.
+    """
+
+    t: np.ndarray
+    reference: dict[str, np.ndarray]
+    other: dict[str, np.ndarray]
+    reference_model: str
+    other_model: str
+    metrics: dict[str, ChannelMetrics]
+    lowpass_hz: float
+    meta: dict[str, dict] = field(default_factory=dict)
+
+    def value(self, channel: str, metric: str) -> float:
+        """One metric of one channel."""
+        return self.metrics[channel].values[metric]
+
+
+def compare(
+    galerkin: TimeHistory, lumped: TimeHistory, scenario: Scenario, channels=CHANNELS
+) -> Comparison:
+    """Compare a Galerkin and a lumped result, the reference named by ``[validate] reference``.
+
+    See :func:`compare_pair` for the parameters and errors.
+    """
+    pair = {"galerkin": galerkin, "lumped": lumped}
+    ref = scenario.validate.reference
+    oth = "lumped" if ref == "galerkin" else "galerkin"
+    return compare_pair(pair[ref], pair[oth], scenario, (ref, oth), channels)
+
+
+def compare_pair(
+    reference: TimeHistory,
+    other: TimeHistory,
+    scenario: Scenario,
+    names: tuple[str, str] = ("reference", "other"),
+    channels: tuple[str, ...] = CHANNELS,
+) -> Comparison:
+    """Compare ``other`` against ``reference`` under ``scenario.validate``.
+
+    Parameters
+    ----------
+    reference, other : TimeHistory
+        The two results (any sampling; they are interpolated to the coarser grid over
+        their overlap, so a partial run is compared where it exists).
+    scenario : Scenario
+        Supplies low-pass cut-off, comparison start, window length and rigid-body motion.
+    names : tuple of str
+        Labels of the two results, e.g. ("galerkin", "lumped").
+    channels : tuple of str
+        Channels to compute metrics for.
+
+    Raises
+    ------
+    HoistError
+        If the results do not overlap in time or the cut-off exceeds the Nyquist frequency.
+    """
+    settings = scenario.validate
+    grid = common_grid(reference.t, other.t)
+    keep = grid >= settings.t_start - 1e-9
+    if keep.sum() < 3:
+        raise HoistError(
+            f"validate.t_start = {settings.t_start:g} s leaves nothing of the overlap "
+            f"{grid[0]:g} to {grid[-1]:g} s"
+        )
+    ref, oth = (
+        {k: v[keep] for k, v in prepare(res, grid, scenario, settings.lowpass_hz).items()}
+        for res in (reference, other)
+    )
+    t = grid[keep]
+    metrics = {ch: channel_metrics(ch, t, ref[ch], oth[ch], settings.window_s) for ch in channels}
+    return Comparison(
+        t=t,
+        reference=ref,
+        other=oth,
+        reference_model=names[0],
+        other_model=names[1],
+        metrics=metrics,
+        lowpass_hz=settings.lowpass_hz,
+        meta={"reference": reference.meta, "other": other.meta},
+    )

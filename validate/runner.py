@@ -1,0 +1,482 @@
+"""Run both models on one scenario, compare them, check the gates, study convergence.
+
+The models are imported only when a run is needed, so comparing stored results works
+without either solver (or Exudyn) installed.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from hoistcore.errors import HoistError, ScenarioError
+from hoistcore.results import TimeHistory
+from hoistcore.scenario import GalerkinSettings, Scenario, scenario_from_dict
+from validate.gate import GateResult, check, require_gates
+from validate.metrics import Comparison, compare, compare_pair
+
+MODELS = ("galerkin", "lumped")
+
+
+# --- scenario variants ---------------------------------------------------------------
+
+
+def compared_scenario(
+    scenario: Scenario, modes: int | None = None, backend: str | None = None
+) -> Scenario:
+    """``scenario`` with the model settings the check compares.
+
+    The ``[validate]`` overrides (galerkin_modes, galerkin_basis, ...) replace the
+    ``[galerkin]`` and ``[lumped]`` values where set; ``modes`` and ``backend`` (from the
+    command line) replace those in turn.
+    """
+    v = scenario.validate
+    g = {
+        "modes": modes or v.galerkin_modes or scenario.galerkin.modes,
+        "basis": v.galerkin_basis or scenario.galerkin.basis,
+        "damping_model": v.galerkin_damping_model or scenario.galerkin.damping_model,
+    }
+    lump = {
+        "segment_length": v.lumped_segment_length or scenario.lumped.segment_length,
+        "time_step": v.lumped_time_step or scenario.lumped.time_step,
+        "backend": backend or scenario.lumped.backend,
+    }
+    return scenario.replace("galerkin", **g).replace("lumped", **lump)
+
+
+def perturbed(scenario: Scenario, assignments: list[str]) -> dict[str, Scenario]:
+    """One scenario per model, with ``assignments`` applied to one of them only.
+
+    Used to prove that the check catches a physical difference: the gate must fail when
+    one model sees, say, a 10 % stiffer rope.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario both models would run.
+    assignments : list of str
+        Each ``MODEL:SECTION.KEY=VALUE`` with MODEL "galerkin" or "lumped" and VALUE in
+        TOML syntax, e.g. ``lumped:rope.axial_stiffness=[5.4e8, 5.4e8]``.
+
+    Returns
+    -------
+    dict
+        Model name -> scenario that model runs.
+
+    Raises
+    ------
+    ScenarioError
+        If an assignment is malformed or the changed value is invalid.
+    """
+    data = {m: scenario.to_dict() for m in MODELS}
+    changed = set()
+    for text in assignments:
+        model, sep, rest = text.partition(":")
+        dotted, eq, value = rest.partition("=")
+        if not sep or not eq or model not in MODELS or not dotted:
+            raise ScenarioError(
+                "--perturb", f"'{text}' must look like lumped:rope.axial_stiffness=[5e8, 5e8]"
+            )
+        try:
+            parsed = tomllib.loads(f"v = {value}")["v"]
+        except tomllib.TOMLDecodeError:
+            raise ScenarioError("--perturb", f"'{value}' is not a TOML value") from None
+        *sections, key = dotted.strip().split(".")
+        table = data[model]
+        for name in sections:
+            table = table.get(name)
+            if not isinstance(table, dict):
+                raise ScenarioError("--perturb", f"'{dotted}': no table '{name}'")
+        if key not in table:
+            raise ScenarioError("--perturb", f"'{dotted}': unknown key '{key}'")
+        table[key] = parsed
+        changed.add(model)
+    out = {}
+    for m in MODELS:
+        if m in changed:
+            data[m]["name"] = f"{scenario.name} ({m} perturbed)"
+            out[m] = scenario_from_dict(data[m])
+        else:
+            out[m] = scenario
+    return out
+
+
+# --- running the models ------------------------------------------------------------------
+
+
+def _progress_bar(label: str, total: float):
+    """A tqdm bar over simulated time on a terminal, else a no-op callback."""
+    if not sys.stderr.isatty():
+        return None, None
+    from tqdm import tqdm
+
+    bar = tqdm(total=round(total, 3), desc=label, unit="s", leave=False, file=sys.stderr)
+
+    def update(t: float) -> None:
+        bar.n = round(min(t, total), 3)
+        bar.refresh()
+
+    return update, bar
+
+
+def run_model(model: str, scenario: Scenario, label: str = "") -> TimeHistory:
+    """Run ``model`` ("galerkin" or "lumped") on ``scenario``, timing it.
+
+    The wall time is stored as ``meta["wall_time_s"]`` when the model did not.
+    """
+    if model == "galerkin":
+        from galerkin import simulate
+    else:
+        from lumped import simulate
+    update, bar = _progress_bar(label or model, scenario.t_end)
+    start = time.perf_counter()
+    try:
+        history = simulate(scenario, progress=update)
+    finally:
+        if bar is not None:
+            bar.close()
+    history.meta.setdefault("wall_time_s", time.perf_counter() - start)
+    history.meta.setdefault("model", model)
+    return history
+
+
+# --- convergence ------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class ConvergenceRow:
+    """Agreement of one refinement level with the finest lumped run.
+
+    Attributes
+    ----------
+    family : str
+        "galerkin-paper", "galerkin-enriched" or "lumped".
+    level : float
+        Trial functions per rope (Galerkin) or segment length in m (lumped).
+    dof : float
+        Degrees of freedom per rope at the longest rope: n, or l_max / dx.
+    rel_l2 : dict of str to float
+        Relative L2 error of u1 and u2 against the finest lumped run.
+    correlation : dict of str to float
+        Correlation of u1 and u2 with it.
+    wall_time_s : float
+        Run time of this level, s.
+    """
+
+    family: str
+    level: float
+    dof: float
+    rel_l2: dict[str, float]
+    correlation: dict[str, float]
+    wall_time_s: float
+
+    @property
+    def label(self) -> str:
+        if self.family == "lumped":
+            return f"lumped dx = {self.level:g} m"
+        return f"{self.family} n = {self.level:g}"
+
+    @property
+    def ranked(self) -> bool:
+        """Part of a refinement sequence (the as-specified row stands alone)."""
+        return self.family != "as-specified"
+
+
+@dataclass
+class ConvergenceStudy:
+    """Refinement levels of both models against the finest lumped run.
+
+    Attributes
+    ----------
+    rows : list of ConvergenceRow
+        In the order run, coarse to fine within each family.
+    slack : float
+        Allowed worsening per refinement (see ``[validate] convergence_slack``).
+    """
+
+    rows: list[ConvergenceRow]
+    slack: float
+    finest: str = ""
+
+    def violations(self) -> list[str]:
+        """Refinements that made the agreement worse by more than the slack."""
+        found = []
+        for family in dict.fromkeys(r.family for r in self.rows if r.ranked):
+            levels = [r for r in self.rows if r.family == family]
+            for coarse, fine in zip(levels, levels[1:], strict=False):
+                for ch, err in fine.rel_l2.items():
+                    if not err <= coarse.rel_l2[ch] + self.slack:
+                        found.append(
+                            f"{family}: {ch} rel_l2 {coarse.rel_l2[ch]:.4g} at {coarse.label} "
+                            f"-> {err:.4g} at {fine.label}"
+                        )
+        return found
+
+    @property
+    def converges(self) -> bool:
+        return not self.violations()
+
+
+def convergence_study(
+    scenarios: dict[str, Scenario],
+    finest: TimeHistory,
+    as_specified: GalerkinSettings | None = None,
+) -> ConvergenceStudy:
+    """Run the refinement levels of ``[validate]`` and compare each with ``finest``.
+
+    Parameters
+    ----------
+    scenarios : dict of str to Scenario
+        The scenario each model runs (they differ only under a perturbation); the lumped
+        one has the settings of ``finest``.
+    finest : TimeHistory
+        The finest lumped run, the reference of every level.
+    as_specified : GalerkinSettings, optional
+        The scenario file's own ``[galerkin]`` settings (for the paper presets, the
+        paper's n = 10 with its damping form), added as a row of family "as-specified"
+        when they differ from every level of the study.
+    """
+    scenario = scenarios["lumped"]
+    v = scenario.validate
+    against = scenario.replace("validate", reference="lumped")
+    dx = scenario.lumped.segment_length
+    l_max = float(
+        max(scenario.rope_kinematics(i, scenario.times()).position.max() for i in range(2))
+    )
+    levels = [("galerkin-paper", "paper", n) for n in v.convergence_paper_modes]
+    levels += [("galerkin-enriched", "enriched", n) for n in v.convergence_enriched_modes]
+    lengths = v.convergence_segment_lengths or (4.0 * dx, 2.0 * dx)
+    levels += [("lumped", None, d) for d in sorted(lengths, reverse=True)]
+    studied = {(b, n, scenarios["galerkin"].galerkin.damping_model) for _, b, n in levels}
+    if as_specified is not None:
+        key = (as_specified.basis, as_specified.modes, as_specified.damping_model)
+        if key not in studied:
+            levels.insert(0, ("as-specified", as_specified, as_specified.modes))
+    rows = []
+    for family, basis, level in levels:
+        if isinstance(basis, GalerkinSettings):
+            variant = scenarios["galerkin"].replace("galerkin", **_plain_settings(basis))
+            history = run_model("galerkin", variant, f"{family} n={level}")
+            dof = level
+        elif basis is None:
+            variant = scenario.replace("lumped", segment_length=level)
+            history = run_model("lumped", variant, f"lumped dx={level:g} m")
+            dof = l_max / level
+        else:
+            variant = scenarios["galerkin"].replace("galerkin", modes=level, basis=basis)
+            history = run_model("galerkin", variant, f"{family} n={level}")
+            dof = level
+        cmp = compare_pair(finest, history, against, ("lumped", family), ("u1", "u2"))
+        rows.append(
+            ConvergenceRow(
+                family=family,
+                level=level,
+                dof=dof,
+                rel_l2={ch: cmp.value(ch, "rel_l2") for ch in ("u1", "u2")},
+                correlation={ch: cmp.value(ch, "correlation") for ch in ("u1", "u2")},
+                wall_time_s=float(history.meta.get("wall_time_s", np.nan)),
+            )
+        )
+    return ConvergenceStudy(rows, v.convergence_slack, f"lumped dx = {dx:g} m")
+
+
+def _plain_settings(settings: GalerkinSettings) -> dict:
+    return {f: getattr(settings, f) for f in ("modes", "basis", "damping_model", "time_step")}
+
+
+# --- resonance passages ---------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Passage:
+    """A time when a rope's first natural frequency crosses an excitation frequency.
+
+    Attributes
+    ----------
+    time : float
+        Crossing time, s.
+    rope : int
+        Rope index 0 or 1.
+    frequency : float
+        The excitation frequency crossed, Hz.
+    """
+
+    time: float
+    rope: int
+    frequency: float
+
+
+def first_frequencies(scenario: Scenario, t: np.ndarray) -> np.ndarray:
+    """First natural frequency of each rope alone carrying half the suspended mass, Hz.
+
+    Returns an array of shape (2, len(t)) (the paper's Figs. 8 and 10).
+    """
+    from galerkin.analytic import rope_first_frequency
+
+    return np.array(
+        [
+            rope_first_frequency(
+                scenario.rope.density,
+                scenario.rope.axial_stiffness[i],
+                scenario.suspended_mass / 2.0,
+                scenario.rope_kinematics(i, t).position,
+            )
+            for i in range(2)
+        ]
+    )
+
+
+def excitation_frequencies(scenario: Scenario) -> list[float]:
+    """Distinct positive excitation frequencies of both ropes, Hz, ascending.
+
+    Both ropes see both, because the conveyance carries (e_1 + e_2) / 2.
+    """
+    found = {f for e in scenario.excitation for f in e.frequencies if f > 0.0}
+    return sorted(found)
+
+
+def resonance_passages(scenario: Scenario, t: np.ndarray | None = None) -> list[Passage]:
+    """Every crossing of a rope's first frequency through an excitation frequency, by time."""
+    t = np.arange(0.0, scenario.t_end, 0.05) if t is None else t
+    freqs = first_frequencies(scenario, t)
+    found = []
+    for rope in range(2):
+        for f in excitation_frequencies(scenario):
+            gap = freqs[rope] - f
+            for k in np.nonzero(np.sign(gap[:-1]) != np.sign(gap[1:]))[0]:
+                tc = t[k] - gap[k] * (t[k + 1] - t[k]) / (gap[k + 1] - gap[k])
+                found.append(Passage(float(tc), rope, f))
+    return sorted(found, key=lambda p: p.time)
+
+
+def zoom_windows(
+    scenario: Scenario, before: float = 10.0, after: float = 25.0
+) -> list[tuple[float, float]]:
+    """Time windows around the resonance passages, s; the response peaks after the crossing.
+
+    Crossings of both ropes closer than ``before + after`` merge into one window. A run
+    without passages gets one window around the largest reference response instead
+    (chosen by the caller); here it returns an empty list.
+    """
+    windows: list[list[float]] = []
+    for p in resonance_passages(scenario):
+        lo, hi = max(p.time - before, 0.0), min(p.time + after, scenario.t_end)
+        if windows and lo <= windows[-1][1]:
+            windows[-1][1] = max(windows[-1][1], hi)
+        else:
+            windows.append([lo, hi])
+    return [tuple(w) for w in windows]
+
+
+# --- the whole validation -----------------------------------------------------------------
+
+
+@dataclass
+class Validation:
+    """Everything a validation run produced.
+
+    Attributes
+    ----------
+    scenario : Scenario
+        The compared scenario (model overrides applied).
+    histories : dict of str to TimeHistory
+        "galerkin" and "lumped" results.
+    comparison : Comparison
+        Metrics of all channels.
+    gates : list of GateResult
+        Verdicts of the ``[[validate.gate]]`` entries.
+    convergence : ConvergenceStudy or None
+        The refinement study, if run.
+    perturbations : list of str
+        Assignments applied to one model only (empty for a normal check).
+    """
+
+    scenario: Scenario
+    histories: dict[str, TimeHistory]
+    comparison: Comparison
+    gates: list[GateResult]
+    convergence: ConvergenceStudy | None = None
+    perturbations: list[str] = field(default_factory=list)
+
+    @property
+    def passed(self) -> bool:
+        """All gates within tolerance and, if studied, the models converge."""
+        ok = all(r.passed for r in self.gates)
+        return ok and (self.convergence is None or self.convergence.converges)
+
+    @property
+    def partial(self) -> bool:
+        return any(h.partial for h in self.histories.values())
+
+
+def validate_scenario(
+    scenario: Scenario,
+    histories: dict[str, TimeHistory] | None = None,
+    perturb: list[str] | None = None,
+    convergence: bool | None = None,
+    as_specified: GalerkinSettings | None = None,
+) -> Validation:
+    """Run (or reuse) both models on ``scenario``, compare them and check the gates.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The compared scenario (see :func:`compared_scenario`).
+    histories : dict, optional
+        Results to reuse instead of running, by model name.
+    perturb : list of str, optional
+        One-model assignments for :func:`perturbed` (a negative control).
+    convergence : bool, optional
+        Run the convergence study; default ``scenario.validate.convergence``.
+    as_specified : GalerkinSettings, optional
+        The file's own ``[galerkin]`` settings, reported in the study beside the
+        compared ones (see :func:`convergence_study`).
+
+    Raises
+    ------
+    HoistError
+        If the scenario has no gates, a perturbation is invalid, or the results do
+        not overlap.
+    """
+    require_gates(scenario)
+    perturb = list(perturb or [])
+    per_model = perturbed(scenario, perturb)
+    results = dict(histories or {})
+    for model in MODELS:
+        if model not in results:
+            results[model] = run_model(model, per_model[model])
+    for model, history in results.items():
+        if not np.all(np.isfinite(np.column_stack([history[c] for c in history.channels]))):
+            raise HoistError(f"the {model} result contains non-finite values")
+    comparison: Comparison = compare(results["galerkin"], results["lumped"], scenario)
+    gates = check(comparison, scenario.validate.gates)
+    study = None
+    run_study = scenario.validate.convergence if convergence is None else convergence
+    if run_study:
+        study = convergence_study(per_model, results["lumped"], as_specified)
+    return Validation(scenario, results, comparison, gates, study, perturb)
+
+
+def write_results(validation: Validation, out_dir: Path) -> list[Path]:
+    """Export both time histories and the metric table as CSV for ADAMS and MATLAB users.
+
+    Writes ``galerkin.csv``, ``lumped.csv`` (with ``.json`` metadata beside them),
+    ``metrics.csv`` and ``scenario.toml`` (the compared scenario) into ``out_dir``.
+    """
+    from validate.gate import write_metric_table
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = [h.save(out_dir / f"{m}.csv") for m, h in validation.histories.items()]
+    paths.append(
+        write_metric_table(validation.comparison, validation.gates, out_dir / "metrics.csv")
+    )
+    scenario_file = out_dir / "scenario.toml"
+    scenario_file.write_text(validation.scenario.to_toml())
+    paths.append(scenario_file)
+    return paths
