@@ -288,7 +288,12 @@ class Output:
 
 @dataclass(frozen=True)
 class Gate:
-    """One gated agreement metric: ``channel``'s ``metric`` must be <= ``max`` or >= ``min``."""
+    """One gated agreement metric: ``channel``'s ``metric`` must be <= ``max`` or >= ``min``.
+
+    A ``max`` bound applies to the magnitude of the value (``russell_magnitude`` is
+    signed, positive when the compared model is the larger), a ``min`` bound to the value
+    itself (``correlation``). A value that is not a number never passes.
+    """
 
     channel: str
     metric: str
@@ -306,6 +311,17 @@ class Gate:
         if not self.reason:
             raise ScenarioError(f"{key}.reason", "missing: say why this tolerance")
 
+    @property
+    def tolerance(self) -> str:
+        """The bound as text, e.g. "<= 0.03" or ">= 0.999"."""
+        return f"<= {self.max:g}" if self.max is not None else f">= {self.min:g}"
+
+    def passes(self, value: float) -> bool:
+        """True when ``value`` satisfies the bound."""
+        if self.max is not None:
+            return bool(abs(value) <= self.max)
+        return bool(value >= self.min)
+
 
 @dataclass(frozen=True)
 class ValidateSettings:
@@ -322,17 +338,66 @@ class ValidateSettings:
         Start of the comparison window, s.
     gates : tuple of Gate
         The tolerances; the check fails when any is exceeded.
+    window_s : float
+        Length of the sliding windows of the dominant-frequency metric, s.
+    galerkin_modes, galerkin_basis, galerkin_damping_model
+        Galerkin settings used for the comparison in place of those of ``[galerkin]``
+        (0 or "" keeps the ``[galerkin]`` value). The paper's own settings are kept for
+        reproducing its figures, while the check compares the converged model.
+    lumped_segment_length, lumped_time_step : float
+        Lumped settings used for the comparison, m and s (0 keeps ``[lumped]``).
+    convergence : bool
+        Run the convergence study with the report.
+    convergence_paper_modes, convergence_enriched_modes : tuple of int
+        Galerkin trial functions per rope of the study, paper and enriched basis.
+    convergence_segment_lengths : tuple of float
+        Coarser lumped segment lengths of the study, m (empty: 4 and 2 times the
+        compared one).
+    convergence_slack : float
+        How much a refinement may worsen the relative L2 error of u1 and u2 (absolute,
+        dimensionless) before the study counts as not converging; models already at
+        their limit differ only by noise.
     """
 
     reference: str = "galerkin"
     lowpass_hz: float = 3.0
     t_start: float = 0.0
     gates: tuple[Gate, ...] = ()
+    window_s: float = 10.0
+    galerkin_modes: int = 0
+    galerkin_basis: str = ""
+    galerkin_damping_model: str = ""
+    lumped_segment_length: float = 0.0
+    lumped_time_step: float = 0.0
+    convergence: bool = True
+    convergence_paper_modes: tuple[int, ...] = (5, 10, 20, 40)
+    convergence_enriched_modes: tuple[int, ...] = (5, 10)
+    convergence_segment_lengths: tuple[float, ...] = ()
+    convergence_slack: float = 0.005
 
     def __post_init__(self):
         _choice("validate.reference", self.reference, ("galerkin", "lumped"))
         _positive("validate.lowpass_hz", self.lowpass_hz)
         _non_negative("validate.t_start", self.t_start)
+        _positive("validate.window_s", self.window_s)
+        _choice("validate.galerkin_basis", self.galerkin_basis, ("", "paper", "enriched"))
+        _choice(
+            "validate.galerkin_damping_model",
+            self.galerkin_damping_model,
+            ("", "paper", "material"),
+        )
+        _non_negative("validate.lumped_segment_length", self.lumped_segment_length)
+        _non_negative("validate.lumped_time_step", self.lumped_time_step)
+        _non_negative("validate.convergence_slack", self.convergence_slack)
+        for key in ("galerkin_modes", "convergence_paper_modes", "convergence_enriched_modes"):
+            value = getattr(self, key)
+            for n in value if isinstance(value, tuple) else (value,):
+                if isinstance(n, bool) or not isinstance(n, int) or n < (key != "galerkin_modes"):
+                    raise ScenarioError(
+                        f"validate.{key}", f"must be positive integers (got {value!r})"
+                    )
+        for length in self.convergence_segment_lengths:
+            _positive("validate.convergence_segment_lengths", length)
 
 
 @dataclass(frozen=True)
@@ -635,11 +700,30 @@ def scenario_from_dict(data: dict[str, Any], base: Path = Path(".")) -> Scenario
     if not isinstance(raw_gates, list):
         raise ScenarioError("validate.gate", "must be a list of [[validate.gate]] tables")
     defaults = ValidateSettings()
+
+    def counts(name: str) -> tuple[int, ...]:
+        # TOML integers arrive as numbers; 10.0 is accepted, 10.5 is refused by the class
+        values = vt.numbers(name, list(getattr(defaults, name)))
+        return tuple(int(n) if n == int(n) else n for n in values)
+
     validate = ValidateSettings(
         reference=vt.string("reference", defaults.reference),
         lowpass_hz=vt.number("lowpass_hz", defaults.lowpass_hz),
         t_start=vt.number("t_start", defaults.t_start),
         gates=tuple(_gate(_Table(g, f"validate.gate[{i}]"), i) for i, g in enumerate(raw_gates)),
+        window_s=vt.number("window_s", defaults.window_s),
+        galerkin_modes=vt.integer("galerkin_modes", defaults.galerkin_modes),
+        galerkin_basis=vt.string("galerkin_basis", defaults.galerkin_basis),
+        galerkin_damping_model=vt.string("galerkin_damping_model", defaults.galerkin_damping_model),
+        lumped_segment_length=vt.number("lumped_segment_length", defaults.lumped_segment_length),
+        lumped_time_step=vt.number("lumped_time_step", defaults.lumped_time_step),
+        convergence=vt.boolean("convergence", defaults.convergence),
+        convergence_paper_modes=counts("convergence_paper_modes"),
+        convergence_enriched_modes=counts("convergence_enriched_modes"),
+        convergence_segment_lengths=vt.numbers(
+            "convergence_segment_lengths", list(defaults.convergence_segment_lengths)
+        ),
+        convergence_slack=vt.number("convergence_slack", defaults.convergence_slack),
     )
     vt.finish()
     scenario = Scenario(
