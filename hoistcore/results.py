@@ -75,12 +75,15 @@ class TimeHistory:
             np.savetxt(path, table, delimiter=sep, header=sep.join(names), comments="", fmt="%.10g")
             Path(f"{path}.json").write_text(json.dumps(self.meta, indent=2, default=str))
         elif suffix == ".npz":
-            np.savez_compressed(
-                path,
-                **{n: self[n] for n in names},
-                **{f"field:{k}": v for k, v in self.fields.items()},
-                meta=json.dumps(self.meta, default=str),
-            )
+            # through a file object: given a name not ending in lower-case ".npz", numpy
+            # appends ".npz" (out.NPZ -> out.NPZ.npz) and the returned path did not exist
+            with path.open("wb") as fh:
+                np.savez_compressed(
+                    fh,
+                    **{n: self[n] for n in names},
+                    **{f"field:{k}": v for k, v in self.fields.items()},
+                    meta=json.dumps(self.meta, default=str),
+                )
         else:
             raise HoistError(f"output file '{path}': must end in .csv, .tsv or .npz")
         return path
@@ -101,7 +104,7 @@ class TimeHistory:
         elif suffix in (".csv", ".tsv"):
             sep = "," if suffix == ".csv" else "\t"
             with path.open() as fh:
-                names = fh.readline().strip().split(sep)
+                names = [n.strip() for n in fh.readline().strip().split(sep)]
             data = np.loadtxt(path, delimiter=sep, skiprows=1, ndmin=2)
             columns = {n: data[:, i] for i, n in enumerate(names)}
             sidecar = Path(f"{path}.json")

@@ -9,6 +9,8 @@ the key and the reason.
 from __future__ import annotations
 
 import dataclasses
+import difflib
+import numbers
 import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
@@ -43,12 +45,23 @@ METRICS = (
 CHANNELS = ("u1", "u2", "uc", "ac", "T1", "T2")
 
 
+def _number(key: str, value: float) -> None:
+    # Direct construction (Scenario.replace, command-line overrides) skips the TOML reader's
+    # type checks; without this a string gave a bare TypeError instead of a ScenarioError.
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ScenarioError(key, f"must be a number (got {value!r})")
+    if not np.isfinite(value):
+        raise ScenarioError(key, f"must be finite (got {value!r})")
+
+
 def _positive(key: str, value: float) -> None:
+    _number(key, value)
     if not value > 0.0:
         raise ScenarioError(key, f"must be positive (got {value!r})")
 
 
 def _non_negative(key: str, value: float) -> None:
+    _number(key, value)
     if not value >= 0.0:
         raise ScenarioError(key, f"must not be negative (got {value!r})")
 
@@ -135,6 +148,7 @@ class Motion:
         _positive("motion.initial_length", self.initial_length)
         _positive("motion.max_speed", self.max_speed)
         _positive("motion.acceleration", self.acceleration)
+        _number("motion.travel", self.travel)
         if self.initial_length + self.travel <= 0.0:
             raise ScenarioError(
                 "motion.travel",
@@ -227,7 +241,9 @@ class GalerkinSettings:
 
     def __post_init__(self):
         if isinstance(self.modes, bool) or not isinstance(self.modes, int) or self.modes < 1:
-            raise ScenarioError("galerkin.modes", f"must be a positive integer (got {self.modes!r})")
+            raise ScenarioError(
+                "galerkin.modes", f"must be a positive integer (got {self.modes!r})"
+            )
         _choice("galerkin.basis", self.basis, ("paper", "enriched"))
         _choice("galerkin.damping_model", self.damping_model, ("paper", "material"))
         _positive("galerkin.time_step", self.time_step)
@@ -282,8 +298,14 @@ class Output:
         _positive("output.dt", self.dt)
         if self.t_end is not None:
             _positive("output.t_end", self.t_end)
-        if self.field_points < 0:
-            raise ScenarioError("output.field_points", "must not be negative")
+        if (
+            isinstance(self.field_points, bool)
+            or not isinstance(self.field_points, numbers.Integral)
+            or self.field_points < 0
+        ):
+            raise ScenarioError(
+                "output.field_points", f"must be a non-negative integer (got {self.field_points!r})"
+            )
 
 
 @dataclass(frozen=True)
@@ -477,7 +499,10 @@ class Scenario:
         out["lumped"] = _plain(self.lumped)
         out["output"] = _plain(self.output)
         if out["output"].get("t_end") is None:
-            out["output"]["t_end"] = self.t_end
+            # TOML has no null: leave t_end out so that it reads back as None (end of the
+            # motion). Writing the resolved value broke the round trip (loaded != original)
+            # and froze t_end when the motion of the re-loaded scenario was changed.
+            del out["output"]["t_end"]
         validate = _plain(self.validate)
         validate["gate"] = [
             {k: v for k, v in _plain(g).items() if v is not None and k != "index"}
@@ -579,16 +604,22 @@ class _Table:
         values = value if isinstance(value, list) else [value]
         for v in values:
             if isinstance(v, bool) or not isinstance(v, int | float) or not np.isfinite(v):
-                raise ScenarioError(self.key(name), f"must be a number or list of numbers (got {value!r})")
+                raise ScenarioError(
+                    self.key(name), f"must be a number or list of numbers (got {value!r})"
+                )
         return tuple(float(v) for v in values)
 
     def table(self, name: str, default=_MISSING) -> _Table:
         return _Table(self._raw(name, default), self.key(name))
 
-    def finish(self) -> None:
-        unknown = sorted(set(self.data) - self.used)
+    def finish(self, known=None) -> None:
+        """Refuse keys not read so far, or (``known`` given) keys not in ``known``."""
+        known = self.used if known is None else set(known)
+        unknown = sorted(set(self.data) - known)
         if unknown:
-            raise ScenarioError(self.key(unknown[0]), "unknown key")
+            hint = difflib.get_close_matches(unknown[0], sorted(known), n=1)
+            reason = "unknown key" + (f" (did you mean '{hint[0]}'?)" if hint else "")
+            raise ScenarioError(self.key(unknown[0]), reason)
 
 
 def _section(top: _Table, name: str, cls, fields_):
@@ -598,6 +629,9 @@ def _section(top: _Table, name: str, cls, fields_):
         f.name: _MISSING if f.default is dataclasses.MISSING else f.default
         for f in dataclasses.fields(cls)
     }
+    # unknown keys first: a misspelt key (rope.densty) used to be reported as the correct
+    # key missing (rope.density), hiding the real mistake
+    table.finish(known=[key for key, _ in fields_])
     values = {key: getattr(table, kind)(key, defaults[key]) for key, kind in fields_}
     table.finish()
     return cls(**values)
@@ -609,6 +643,8 @@ def _has_defaults(cls) -> bool:
 
 def _excitation(table: _Table, index: int, base: Path) -> Excitation:
     kind = table.string("kind")
+    # check the kind first: a misspelt kind used to be reported as "amplitude: unknown key"
+    _choice(table.key("kind"), kind, ("none", "sine", "sines", "table"))
     values: dict[str, Any] = {"kind": kind, "index": index}
     if kind in ("sine", "sines"):
         values["amplitude"] = table.numbers("amplitude")
@@ -652,8 +688,13 @@ def scenario_from_dict(data: dict[str, Any], base: Path = Path(".")) -> Scenario
         Folder that relative table-file paths are resolved against.
     """
     top = _Table(data, "")
+    # unknown top-level keys first: a misspelt section ([rop]) used to be reported as missing
+    top.finish(known=[f.name for f in dataclasses.fields(Scenario)])
     rope = _section(
-        top, "rope", Rope, [("density", "number"), ("damping", "number"), ("axial_stiffness", "numbers")]
+        top,
+        "rope",
+        Rope,
+        [("density", "number"), ("damping", "number"), ("axial_stiffness", "numbers")],
     )
     conveyance = _section(top, "conveyance", Conveyance, [("mass", "number")])
     lever = _section(top, "lever", Lever, [("length", "number"), ("mass", "number")])
@@ -679,7 +720,12 @@ def scenario_from_dict(data: dict[str, Any], base: Path = Path(".")) -> Scenario
         top,
         "galerkin",
         GalerkinSettings,
-        [("modes", "integer"), ("basis", "string"), ("damping_model", "string"), ("time_step", "number")],
+        [
+            ("modes", "integer"),
+            ("basis", "string"),
+            ("damping_model", "string"),
+            ("time_step", "number"),
+        ],
     )
     lumped = _section(
         top,
@@ -768,7 +814,8 @@ def load_scenario(spec: str | Path) -> Scenario:
                 f"'{spec}' is neither a file nor a preset (presets: {', '.join(preset_names())})",
             )
     try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
+        # TOML is UTF-8 by definition; read_text() used the locale's encoding
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise ScenarioError("scenario", f"{path} is not valid TOML: {exc}") from None
     return scenario_from_dict(data, base=path.parent)
