@@ -1,0 +1,9 @@
+"""The paper's moving-domain Galerkin model of two parallel hoisting ropes.
+
+Use :func:`simulate` for time histories and :func:`natural_frequencies` for the
+frozen-length spectrum.
+"""
+
+from galerkin.solver import FrozenFrequencies, natural_frequencies, simulate
+
+__all__ = ["FrozenFrequencies", "natural_frequencies", "simulate"]

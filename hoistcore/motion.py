@@ -82,6 +82,16 @@ class TrapezoidProfile:
         t_dec = total - ramp
         accel = np.where(tc < ramp, a, np.where(tc < t_dec, 0.0, -a))
         accel = np.where((t < 0.0) | (t > total), 0.0, accel)
+        # At a switch the acceleration jumps; sampling it there at the mean of its one-sided
+        # limits keeps the impulse of a time-stepping scheme exact to second order (a
+        # one-sided sample costs O(h) in velocity). t = 0 starts every run, so it keeps the
+        # value of the first phase.
+        if ramp < t_dec:
+            jumps = ((ramp, 0.5 * a), (t_dec, -0.5 * a), (total, -0.5 * a))
+        else:
+            jumps = ((ramp, 0.0), (total, -0.5 * a))
+        for switch, mean in jumps:
+            accel = np.where(np.abs(t - switch) <= 1e-9 * max(1.0, total), mean, accel)
         speed = np.where(
             tc < ramp, a * tc, np.where(tc < t_dec, vp, np.maximum(vp - a * (tc - t_dec), 0.0))
         )

@@ -237,7 +237,7 @@ class GalerkinSettings:
     modes: int = 10
     basis: str = "paper"
     damping_model: str = "paper"
-    time_step: float = 0.0025
+    time_step: float = 0.005
 
     def __post_init__(self):
         if isinstance(self.modes, bool) or not isinstance(self.modes, int) or self.modes < 1:

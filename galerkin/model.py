@@ -1,0 +1,225 @@
+"""The paper's two-rope system (Eqs. 11-20) in Galerkin form, derived from the weak form.
+
+For rope i of length l_i(t), speed v_i, acceleration a_i, with u_i = sum_k q_ik phi_k(xi):
+
+* inertia, from D2u/Dt2 = w_tt + 2c w_xit + c^2 w_xixi + (1 - xi)(a/l - 2 v^2/l^2) w_xi
+  with c = (v / l)(1 - xi), plus the rigid acceleration a;
+* elasticity EA u_x integrated by parts; the boundary term at the rope end is replaced
+  through the end condition by the lever and conveyance inertia, which couples the two
+  ropes through the 2 x 2 end-mass matrix;
+* damping, either the paper's strong form mu EA u_txx (partial t at fixed x, no damping
+  force in the end condition) or Kelvin-Voigt on the material strain rate,
+  N = EA (u_x + mu D u_x / Dt), in the weak form with the end force including it.
+
+The result is M(t) q'' + C(t) q' + K(t) q = F(t), linear in q, with coefficients that
+are scalar functions of (l_i, v_i, a_i) times the constant integrals of
+:mod:`galerkin.basis`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from galerkin.basis import BasisIntegrals, basis_integrals
+from hoistcore.scenario import Scenario
+
+
+def end_mass_matrix(suspended_mass: float, lever_mass: float) -> np.ndarray:
+    """Inertia that the two rope ends see, 2 x 2, kg.
+
+    The lever (a uniform bar) and conveyance move rigidly with the end points y_1, y_2:
+    the midpoint moves with (y_1 + y_2) / 2 carrying the whole suspended mass, and the
+    lever turns with (y_1 - y_2) / L, with inertia m_L L^2 / 12.
+    """
+    together = np.ones((2, 2))
+    apart = np.array([[1.0, -1.0], [-1.0, 1.0]])
+    return suspended_mass / 4.0 * together + lever_mass / 12.0 * apart
+
+
+@dataclass(frozen=True)
+class ParallelRopes:
+    """Galerkin matrices of the two ropes, the lever and the conveyance.
+
+    Parameters
+    ----------
+    integrals : BasisIntegrals
+        Constant weak-form integrals of the trial functions.
+    density : float
+        Rope mass per length, kg/m.
+    damping : float
+        Kelvin-Voigt coefficient mu, s.
+    axial_stiffness : tuple of float
+        EA of each rope, N.
+    end_mass : numpy.ndarray
+        2 x 2 inertia at the rope ends, kg (:func:`end_mass_matrix`).
+    damping_model : str
+        "paper" or "material".
+    """
+
+    integrals: BasisIntegrals
+    density: float
+    damping: float
+    axial_stiffness: tuple[float, float]
+    end_mass: np.ndarray
+    damping_model: str
+
+    @classmethod
+    def from_scenario(cls, scenario: Scenario, modes: int | None = None, basis: str | None = None):
+        settings = scenario.galerkin
+        return cls(
+            integrals=basis_integrals(basis or settings.basis, modes or settings.modes),
+            density=scenario.rope.density,
+            damping=scenario.rope.damping,
+            axial_stiffness=scenario.rope.axial_stiffness,
+            end_mass=end_mass_matrix(scenario.suspended_mass, scenario.lever.mass),
+            damping_model=settings.damping_model,
+        )
+
+    @property
+    def modes(self) -> int:
+        return self.integrals.modes
+
+    def rope_coefficients(self, rope: int, length, speed, accel):
+        """Weights of the constant integrals in one rope's mass, damping and stiffness.
+
+        Parameters
+        ----------
+        rope : int
+            0 or 1.
+        length, speed, accel : numpy.ndarray
+            l_i (m), v_i (m/s), a_i (m/s^2) at N instants.
+
+        Returns
+        -------
+        mass, damping, stiffness : numpy.ndarray
+            Shape (N, 7): weights of the integrals in the order of
+            :attr:`integral_names`.
+        load : numpy.ndarray
+            Shape (N, n): the distributed inertial load -rho l a int phi, N.
+        """
+        rho, mu, ea = self.density, self.damping, self.axial_stiffness[rope]
+        l, v, a = (np.asarray(z, dtype=float) for z in (length, speed, accel))
+        zero = np.zeros_like(l)
+        viscous, rate = mu * ea / l, mu * ea * v / l**2
+        if self.damping_model == "material":
+            # N = EA (u_x + mu Du_x/Dt), Du_x/Dt = (w_xit - v w_xi / l + c w_xixi) / l
+            damping_extra = (viscous, zero, zero, zero)
+            stiffness_extra = (ea / l - rate, rate, zero, zero)
+        else:
+            # -mu EA u_txx, u_txx = (w_xixit - 2 v w_xixi / l - xi v w_xixixi / l) / l^2
+            damping_extra = (zero, zero, -viscous, zero)
+            stiffness_extra = (ea / l, zero, 2.0 * rate, rate)
+        mass = (rho * l, zero, zero, zero, zero, zero, zero)
+        damping = (zero, 2.0 * rho * v, zero, *damping_extra)
+        stiffness = (zero, rho * (a - 2.0 * v**2 / l), rho * v**2 / l, *stiffness_extra)
+        load = -(rho * l * a)[:, None] * self.integrals.load
+        return (*(np.stack(c, axis=1) for c in (mass, damping, stiffness)), load)
+
+    integral_names = (
+        "mass",
+        "convection",
+        "convection2",
+        "stiffness",
+        "material_rate",
+        "strong2",
+        "strong3",
+    )
+
+    @cached_property
+    def _integral_stack(self) -> np.ndarray:
+        """The constant integrals of :attr:`integral_names`, flattened, shape (n^2, 7).
+
+        Stored this way round because (n^2 x 7) @ (7 x N) runs several times faster in
+        OpenBLAS than the (N x 7) @ (7 x n^2) product with the same result.
+        """
+        stack = np.stack([getattr(self.integrals, k) for k in self.integral_names])
+        return np.ascontiguousarray(stack.reshape(7, -1).T)
+
+    @cached_property
+    def _end_coupling(self) -> np.ndarray:
+        """Inertia of the end masses seen through the end values p^T q_i, (2n, 2n), kg."""
+        p = self.integrals.end
+        return np.kron(self.end_mass, np.outer(p, p))
+
+    def _contract(self, weights: np.ndarray) -> np.ndarray:
+        n = self.modes
+        return (self._integral_stack @ weights.T).T.reshape(-1, n, n)
+
+    def rope_matrices(self, rope: int, length, speed, accel):
+        """Mass, damping, stiffness (N, n, n) of one rope without the end masses, and its
+        load (N, n); arguments as in :meth:`rope_coefficients`."""
+        mass, damping, stiffness, load = self.rope_coefficients(rope, length, speed, accel)
+        return self._contract(mass), self._contract(damping), self._contract(stiffness), load
+
+    def end_load(self, accel) -> np.ndarray:
+        """Rigid acceleration of the end masses, -(M_end a)_i, acting through p, (N, 2n)."""
+        force = -np.asarray(accel).T @ self.end_mass.T
+        return np.kron(force, self.integrals.end)
+
+    def system(self, length, speed, accel):
+        """Dense M, C, K (N, 2n, 2n) and F (N, 2n) at N instants.
+
+        Parameters
+        ----------
+        length, speed, accel : numpy.ndarray
+            Shape (2, N): l_i, v_i, a_i of both ropes, m, m/s, m/s^2.
+        """
+        n = self.modes
+        count = np.asarray(length).shape[1]
+        dense = np.zeros((3, count, 2 * n, 2 * n))
+        load = self.end_load(accel)
+        for i in range(2):
+            rows = slice(i * n, (i + 1) * n)
+            *matrices, load_i = self.rope_matrices(i, length[i], speed[i], accel[i])
+            for full, block in zip(dense, matrices, strict=True):
+                full[:, rows, rows] = block
+            load[:, rows] += load_i
+        mass, damping, stiffness = dense
+        return mass + self._end_coupling, damping, stiffness, load
+
+    def step_matrices(self, length, speed, accel, damping_weight: float, stiffness_weight: float):
+        """What one implicit step needs at N instants, assembled with few array passes.
+
+        Parameters
+        ----------
+        length, speed, accel : numpy.ndarray
+            Shape (2, N), as in :meth:`system`.
+        damping_weight, stiffness_weight : float
+            The effective matrix is M + damping_weight C + stiffness_weight K.
+
+        Returns
+        -------
+        effective_t : numpy.ndarray
+            (N, 2n, 2n), the transposed effective matrices, C-ordered: the transpose of
+            each is the column-major array LAPACK solves without a copy.
+        forces : numpy.ndarray
+            (N, 2n, 4n), [K | C], so that forces @ [x; v] is the elastic and damping force.
+        load : numpy.ndarray
+            (N, 2n), N.
+        """
+        n = self.modes
+        count = np.asarray(length).shape[1]
+        effective_t = np.empty((count, 2 * n, 2 * n))
+        effective_t[:] = self._end_coupling  # symmetric, so already transposed
+        forces = np.zeros((count, 2 * n, 4 * n))
+        load = self.end_load(accel)
+        for i in range(2):
+            rows = slice(i * n, (i + 1) * n)
+            mass, damping, stiffness, load_i = self.rope_coefficients(
+                i, length[i], speed[i], accel[i]
+            )
+            combined = mass + damping_weight * damping + stiffness_weight * stiffness
+            effective_t[:, rows, rows] += self._contract(combined).transpose(0, 2, 1)
+            forces[:, rows, rows] = self._contract(stiffness)
+            forces[:, rows, 2 * n + i * n : 2 * n + (i + 1) * n] = self._contract(damping)
+            load[:, rows] += load_i
+        return effective_t, forces, load
+
+    def end_values(self, q: np.ndarray) -> np.ndarray:
+        """Rope-end values p^T q_i for states q of shape (..., 2n), shape (..., 2)."""
+        n = self.modes
+        p = self.integrals.end
+        return np.stack([q[..., :n] @ p, q[..., n:] @ p], axis=-1)

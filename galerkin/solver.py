@@ -1,0 +1,237 @@
+"""Time integration of the Galerkin model and its frozen-length natural frequencies."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+from scipy.linalg.lapack import dgesv
+
+from galerkin.model import ParallelRopes
+from hoistcore.errors import ScenarioError, SimulationError
+from hoistcore.results import Progress, TimeHistory
+from hoistcore.scenario import Scenario
+
+#: Spectral radius at infinite step of the generalized-alpha scheme. Below 1 so the
+#: stiff, heavily damped short-rope modes (decay rates up to ~1e9 1/s) are damped out
+#: in a few steps instead of ringing; second-order accuracy is kept.
+SPECTRAL_RADIUS = 0.8
+CHUNK = 256  # steps whose matrices are assembled together (bounded memory, vectorised)
+
+
+@dataclass(frozen=True)
+class GeneralizedAlpha:
+    """Chung-Hulbert coefficients, in the Arnold-Bruls form that enforces the equation
+    of motion at t_{n+1} (second order also for time-varying matrices)."""
+
+    alpha_m: float
+    alpha_f: float
+    beta: float
+    gamma: float
+
+    @classmethod
+    def from_spectral_radius(cls, rho_inf: float) -> GeneralizedAlpha:
+        alpha_m = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
+        alpha_f = rho_inf / (rho_inf + 1.0)
+        gamma = 0.5 + alpha_f - alpha_m
+        return cls(alpha_m, alpha_f, 0.25 * (gamma + 0.5) ** 2, gamma)
+
+    @property
+    def beta_eff(self) -> float:
+        """Weight of the new true acceleration in the displacement update."""
+        return self.beta * (1.0 - self.alpha_f) / (1.0 - self.alpha_m)
+
+    @property
+    def gamma_eff(self) -> float:
+        """Weight of the new true acceleration in the velocity update."""
+        return self.gamma * (1.0 - self.alpha_f) / (1.0 - self.alpha_m)
+
+    def step_operators(self, h: float):
+        """Constant operators of one step of size h on the state rows (x, v, a_pseudo, a).
+
+        Returns ``predict`` (4 x 4), the new state without the contribution of the new
+        acceleration (its first two rows, x and v, enter the equation of motion), and
+        ``gain`` (4,), so that new state = predict @ state + outer(gain, new acceleration).
+        """
+        am, af, b, g = self.alpha_m, self.alpha_f, self.beta, self.gamma
+        # shift: the part of the new pseudo-acceleration known before the solve
+        shift = np.array([0.0, 0.0, -am, af]) / (1.0 - am)
+        predict = np.array(
+            [
+                [1.0, h, h**2 * (0.5 - b), 0.0] + h**2 * b * shift,
+                [0.0, 1.0, h * (1.0 - g), 0.0] + h * g * shift,
+                shift,
+                [0.0, 0.0, 0.0, 0.0],
+            ]
+        )
+        ratio = (1.0 - af) / (1.0 - am)
+        gain = np.array([self.beta_eff * h**2, self.gamma_eff * h, ratio, 1.0])
+        return predict, gain
+
+
+def _step_count(scenario: Scenario) -> tuple[int, int]:
+    """(integrator steps per output sample, number of output samples - 1)."""
+    h, dt = scenario.galerkin.time_step, scenario.output.dt
+    ratio = dt / h
+    per_sample = int(round(ratio))
+    if per_sample < 1 or abs(ratio - per_sample) > 1e-9 * ratio:
+        raise ScenarioError(
+            "galerkin.time_step",
+            f"must divide output.dt = {dt:g} s into a whole number of steps (got {h:g} s)",
+        )
+    return per_sample, len(scenario.times()) - 1
+
+
+def simulate(scenario: Scenario, progress: Progress | None = None) -> TimeHistory:
+    """Run the Galerkin model over the scenario and sample the shared channels.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Model, motion, excitations and solver settings (``scenario.galerkin``).
+    progress : callable, optional
+        Called now and then with the simulated time reached, s.
+
+    Returns
+    -------
+    TimeHistory
+        Channels u1, u2, uc (m), ac (m/s^2), T1, T2 (N) on ``scenario.times()``; with
+        ``output.field_points > 0`` also the fields ``x1``, ``x2`` (m, positions along
+        each rope) and ``u1``, ``u2`` (m, displacement there), each (samples, points).
+    """
+    started = time.perf_counter()
+    system = ParallelRopes.from_scenario(scenario)
+    per_sample, samples = _step_count(scenario)
+    h = scenario.galerkin.time_step
+    steps = per_sample * samples
+    t_steps = np.arange(steps + 1) * h
+    kin = [scenario.rope_kinematics(i, t_steps) for i in range(2)]
+    length = np.stack([k.position for k in kin])
+    speed = np.stack([k.velocity for k in kin])
+    accel = np.stack([k.acceleration for k in kin])
+
+    ga = GeneralizedAlpha.from_spectral_radius(SPECTRAL_RADIUS)
+
+    dof = 2 * system.modes
+    q = np.zeros((samples + 1, dof))
+    qdd = np.zeros((samples + 1, dof))
+    # state rows: displacement, velocity, pseudo-acceleration, acceleration; the run
+    # starts from static equilibrium, u = u_t = 0, and the acceleration follows from the load
+    state = np.zeros((4, dof))
+    m0, _, _, f0 = system.system(length[:, :1], speed[:, :1], accel[:, :1])
+    state[2] = state[3] = qdd[0] = np.linalg.solve(m0[0], f0[0])
+    predict, gain = ga.step_operators(h)
+    gain = gain[:, None]
+
+    for start in range(1, steps + 1, CHUNK):
+        stop = min(start + CHUNK, steps + 1)
+        effective_t, forces, load = system.step_matrices(
+            length[:, start:stop],
+            speed[:, start:stop],
+            accel[:, start:stop],
+            ga.gamma_eff * h,
+            ga.beta_eff * h**2,
+        )
+        for j, k in enumerate(range(start, stop)):
+            guess = predict @ state
+            rhs = load[j] - forces[j] @ guess[:2].ravel()
+            new_acc = dgesv(effective_t[j].T, rhs, overwrite_a=True, overwrite_b=True)[2]
+            state = guess + gain * new_acc
+            if k % per_sample == 0:
+                q[k // per_sample] = state[0]
+                qdd[k // per_sample] = new_acc
+        if not np.all(np.isfinite(state)):
+            raise SimulationError(f"Galerkin solution not finite at t = {t_steps[stop - 1]:.3f} s")
+        if progress is not None:
+            progress(float(t_steps[stop - 1]))
+
+    t = scenario.times()
+    out_idx = np.arange(samples + 1) * per_sample
+    rigid_accel = accel[:, out_idx].T  # (samples, 2)
+    ends = system.end_values(q)
+    end_accel = rigid_accel + system.end_values(qdd)
+    tension = scenario.suspended_mass / 2.0 * scenario.gravity - end_accel @ system.end_mass.T
+    channels = {
+        "u1": ends[:, 0],
+        "u2": ends[:, 1],
+        "uc": ends.mean(axis=1),
+        "ac": end_accel.mean(axis=1),
+        "T1": tension[:, 0],
+        "T2": tension[:, 1],
+    }
+    fields = {}
+    points = scenario.output.field_points
+    if points:
+        xi = np.linspace(0.0, 1.0, points)
+        shapes = system.integrals.evaluate(xi)
+        n = system.modes
+        for i in range(2):
+            fields[f"x{i + 1}"] = np.outer(length[i, out_idx], xi)
+            fields[f"u{i + 1}"] = q[:, i * n : (i + 1) * n] @ shapes.T
+    settings = scenario.galerkin
+    meta = {
+        "model": "galerkin",
+        "scenario": scenario.name,
+        "basis": settings.basis,
+        "modes": settings.modes,
+        "damping_model": settings.damping_model,
+        "time_step": h,
+        "spectral_radius": SPECTRAL_RADIUS,
+        "wall_time_s": time.perf_counter() - started,
+        "partial": False,
+    }
+    return TimeHistory(t=t, channels=channels, meta=meta, fields=fields)
+
+
+@dataclass(frozen=True)
+class FrozenFrequencies:
+    """Natural frequencies at a frozen rope length, Hz, ascending.
+
+    Attributes
+    ----------
+    length : float
+        Rope length, m (both ropes).
+    coupled_hz : numpy.ndarray
+        Of the whole system (both ropes, lever, conveyance).
+    rope_hz : tuple of numpy.ndarray
+        Of each rope alone carrying half the suspended mass (the paper's Figs. 8, 10).
+    """
+
+    length: float
+    coupled_hz: np.ndarray
+    rope_hz: tuple[np.ndarray, np.ndarray]
+
+
+def natural_frequencies(
+    scenario: Scenario, length: float, modes: int | None = None, basis: str | None = None
+) -> FrozenFrequencies:
+    """Frozen-length (v = a = 0) natural frequencies of the Galerkin model.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Rope, lever and conveyance data; ``modes`` and ``basis`` default to its
+        ``galerkin`` settings.
+    length : float
+        Length of both ropes, m.
+    """
+    if not length > 0.0:
+        raise ScenarioError("length", f"must be positive (got {length!r})")
+    system = ParallelRopes.from_scenario(scenario, modes=modes, basis=basis)
+    lengths = np.full((2, 1), float(length))
+    zeros = np.zeros((2, 1))
+    mass, _, stiffness, _ = system.system(lengths, zeros, zeros)
+
+    def hz(k, m):
+        omega2 = scipy.linalg.eigh(k, m, eigvals_only=True)
+        return np.sqrt(np.abs(omega2)) / (2.0 * np.pi)
+
+    p = system.integrals.end
+    half = scenario.suspended_mass / 2.0
+    ropes = []
+    for i in range(2):
+        m_i, _, k_i, _ = system.rope_matrices(i, [length], [0.0], [0.0])
+        ropes.append(hz(k_i[0], m_i[0] + half * np.outer(p, p)))
+    return FrozenFrequencies(float(length), hz(stiffness[0], mass[0]), tuple(ropes))

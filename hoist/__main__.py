@@ -1,0 +1,4 @@
+from hoist.cli import main
+import sys
+
+sys.exit(main())

@@ -1,0 +1,254 @@
+"""The ``hoist`` command: run the models, print frequencies, resolve scenarios, validate.
+
+Exit codes: 0 ok, 1 a check failed or a run did not complete, 2 bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable
+from contextlib import contextmanager
+from pathlib import Path
+
+from hoistcore.errors import HoistError, SimulationError
+from hoistcore.results import TimeHistory
+from hoistcore.scenario import Scenario, load_scenario, preset_names
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+@contextmanager
+def progress_bar(total: float, label: str):
+    """A tqdm bar over simulated seconds on a terminal; silent when not a terminal."""
+    from tqdm import tqdm
+
+    bar = tqdm(total=round(total, 6), unit="s sim", desc=label, disable=None, leave=False)
+    reached = [0.0]
+
+    def update(t: float) -> None:
+        bar.update(max(t - reached[0], 0.0))
+        reached[0] = max(t, reached[0])
+
+    try:
+        yield update
+    finally:
+        bar.close()
+
+
+def _scenario_arg(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "scenario",
+        metavar="SCENARIO",
+        help=f"preset name ({', '.join(preset_names())}) or path to a scenario TOML file",
+    )
+
+
+def _output_overrides(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--t-end", type=float, metavar="T", help="end time, s (default: end of motion)")
+    parser.add_argument("--dt", type=float, metavar="DT", help="output sample interval, s")
+
+
+def _apply(scenario: Scenario, section: str, **changes) -> Scenario:
+    """Apply the options the user gave (None means not given) to one section."""
+    given = {k: v for k, v in changes.items() if v is not None}
+    return scenario.replace(section, **given) if given else scenario
+
+
+def _with_output(scenario: Scenario, args) -> Scenario:
+    return _apply(scenario, "output", t_end=args.t_end, dt=args.dt)
+
+
+def _run_and_save(model: str, simulate: Callable, scenario: Scenario, out: Path) -> int:
+    if out.suffix.lower() not in (".csv", ".tsv", ".npz"):
+        raise HoistError(f"--out '{out}': must end in .csv, .tsv or .npz")
+    with progress_bar(scenario.t_end, f"{model} {scenario.name}") as progress:
+        try:
+            result = simulate(scenario, progress=progress)
+        except SimulationError as exc:
+            partial: TimeHistory | None = getattr(exc, "partial", None)
+            if partial is not None:
+                partial.save(out)
+                print(f"hoist: partial results up to the failure written to {out}", file=sys.stderr)
+            raise
+    result.save(out)
+    wall = result.meta.get("wall_time_s", float("nan"))
+    if result.partial:
+        reason = result.meta.get("stop_reason", "stopped early")
+        print(
+            f"hoist: run {reason} at t = {result.t[-1]:.3f} s; partial results written to {out}",
+            file=sys.stderr,
+        )
+        return EXIT_FAILED
+    print(f"{model}: {len(result.t)} samples to t = {result.t[-1]:g} s in {wall:.2f} s -> {out}")
+    return EXIT_OK
+
+
+def cmd_run_galerkin(args) -> int:
+    from galerkin import simulate
+
+    scenario = _with_output(load_scenario(args.scenario), args)
+    scenario = _apply(
+        scenario,
+        "galerkin",
+        modes=args.modes,
+        basis=args.basis,
+        damping_model=args.damping_model,
+        time_step=args.time_step,
+    )
+    scenario = _apply(scenario, "output", field_points=args.field_points)
+    return _run_and_save("galerkin", simulate, scenario, Path(args.out))
+
+
+def cmd_run_lumped(args) -> int:
+    from lumped import simulate
+
+    scenario = _with_output(load_scenario(args.scenario), args)
+    scenario = _apply(
+        scenario,
+        "lumped",
+        backend=args.backend,
+        segment_length=args.segment_length,
+        time_step=args.time_step,
+    )
+    return _run_and_save("lumped", simulate, scenario, Path(args.out))
+
+
+def cmd_freqs(args) -> int:
+    from galerkin import natural_frequencies
+
+    scenario = load_scenario(args.scenario)
+    freqs = natural_frequencies(scenario, args.length, modes=args.modes, basis=args.basis)
+    count = args.count
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "length_m": freqs.length,
+                    "coupled_hz": freqs.coupled_hz[:count].tolist(),
+                    "rope_hz": [r[:count].tolist() for r in freqs.rope_hz],
+                }
+            )
+        )
+        return EXIT_OK
+    print(f"frozen length {freqs.length:g} m, {scenario.name}")
+    print(f"{'k':>3} {'coupled Hz':>14} {'rope 1 Hz':>14} {'rope 2 Hz':>14}")
+    for k in range(min(count, len(freqs.rope_hz[0]))):
+        print(
+            f"{k + 1:>3} {freqs.coupled_hz[k]:14.6g} "
+            f"{freqs.rope_hz[0][k]:14.6g} {freqs.rope_hz[1][k]:14.6g}"
+        )
+    return EXIT_OK
+
+
+def cmd_scenario(args) -> int:
+    print(load_scenario(args.scenario).to_toml(), end="")
+    return EXIT_OK
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="hoist",
+        description=(
+            "Longitudinal vibration of two parallel hoisting ropes of time-varying length "
+            "(Wang et al. 2015): Galerkin model, lumped multibody model, cross-validation."
+        ),
+        epilog="Exit codes: 0 ok, 1 check failed or run incomplete, 2 bad input.",
+    )
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    run = commands.add_parser("run", help="run one model and write its time history")
+    models = run.add_subparsers(dest="model", required=True, metavar="MODEL")
+
+    gal = models.add_parser(
+        "galerkin",
+        help="the paper's moving-domain Galerkin model",
+        description="Run the Galerkin model; writes t,u1,u2,uc,ac,T1,T2 (SI units).",
+    )
+    _scenario_arg(gal)
+    gal.add_argument("--modes", type=int, metavar="N", help="trial functions per rope")
+    gal.add_argument("--basis", choices=("paper", "enriched"), help="trial functions")
+    gal.add_argument(
+        "--damping-model", choices=("paper", "material"), help="form of the rope damping"
+    )
+    gal.add_argument("--time-step", type=float, metavar="H", help="integrator step, s")
+    gal.add_argument(
+        "--field-points",
+        type=int,
+        metavar="P",
+        help="also store u_i(x, t) at P points per rope (.npz only)",
+    )
+    _output_overrides(gal)
+    gal.add_argument("--out", required=True, metavar="FILE", help="result file, .csv/.tsv/.npz")
+    gal.set_defaults(func=cmd_run_galerkin)
+
+    lum = models.add_parser(
+        "lumped",
+        help="the lumped-mass multibody model (ADAMS replacement)",
+        description=(
+            "Run the lumped-mass model with the sheave-release driving strategy; writes "
+            "the Galerkin columns plus lever_angle, released1, released2. Ctrl-C stops "
+            "cleanly and writes the partial result (exit 1)."
+        ),
+    )
+    _scenario_arg(lum)
+    lum.add_argument("--backend", choices=("exudyn", "pybullet"), help="multibody engine")
+    lum.add_argument("--segment-length", type=float, metavar="DX", help="segment length, m")
+    lum.add_argument("--time-step", type=float, metavar="H", help="integrator step, s")
+    _output_overrides(lum)
+    lum.add_argument("--out", required=True, metavar="FILE", help="result file, .csv/.tsv/.npz")
+    lum.set_defaults(func=cmd_run_lumped)
+
+    freqs = commands.add_parser(
+        "freqs",
+        help="frozen-length natural frequencies",
+        description=(
+            "Natural frequencies at a frozen rope length: of the coupled system and of "
+            "each rope alone carrying half the suspended mass (the paper's Figs. 8, 10)."
+        ),
+    )
+    _scenario_arg(freqs)
+    freqs.add_argument("--length", type=float, required=True, metavar="L", help="rope length, m")
+    freqs.add_argument("--modes", type=int, metavar="N", help="trial functions per rope")
+    freqs.add_argument("--basis", choices=("paper", "enriched"), help="trial functions")
+    freqs.add_argument("--count", type=int, default=5, metavar="K", help="how many (default 5)")
+    freqs.add_argument("--json", action="store_true", help="print JSON")
+    freqs.set_defaults(func=cmd_freqs)
+
+    show = commands.add_parser(
+        "scenario",
+        help="print the fully resolved scenario as TOML",
+        description="Print the scenario with every default filled in, as TOML.",
+    )
+    _scenario_arg(show)
+    show.set_defaults(func=cmd_scenario)
+
+    try:
+        from validate.cli import register
+    except ImportError:
+        pass
+    else:
+        register(commands)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``hoist`` command."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except SimulationError as exc:
+        print(f"hoist: run failed: {exc}", file=sys.stderr)
+        return EXIT_FAILED
+    except HoistError as exc:
+        print(f"hoist: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("hoist: interrupted", file=sys.stderr)
+        return EXIT_FAILED
+
+
+if __name__ == "__main__":
+    sys.exit(main())
