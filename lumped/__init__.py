@@ -1,0 +1,127 @@
+"""Lumped-mass multibody model of the parallel hoist (open replacement of the ADAMS model).
+
+Public API: :func:`simulate`. The model description lives in :mod:`lumped.model`, the
+engines in :mod:`lumped.exudyn_backend` (and later a PyBullet one), behind the
+:class:`~lumped.backend.LumpedBackend` protocol.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from hoistcore.errors import HoistError, SimulationError
+from hoistcore.results import Progress, TimeHistory
+from hoistcore.scenario import Scenario
+from lumped.backend import LumpedBackend, RunRecord
+from lumped.model import ChainModel, build_model
+
+__all__ = ["simulate", "build_model", "get_backend", "to_time_history"]
+
+
+def get_backend(name: str) -> LumpedBackend:
+    """The backend called ``name`` ("exudyn"; "pybullet" is not implemented yet)."""
+    if name == "exudyn":
+        from lumped.exudyn_backend import ExudynBackend, import_exudyn
+
+        import_exudyn()
+        return ExudynBackend()
+    if name == "pybullet":
+        raise HoistError("lumped backend 'pybullet': not implemented yet (use 'exudyn')")
+    raise HoistError(f"unknown lumped backend {name!r} (choose 'exudyn' or 'pybullet')")
+
+
+def simulate(scenario: Scenario, progress: Progress | None = None) -> TimeHistory:
+    """Run the lumped-mass model of ``scenario`` with the backend ``scenario.lumped.backend``.
+
+    Parameters
+    ----------
+    scenario : hoistcore.scenario.Scenario
+        The run; ``scenario.lumped`` holds segment length, time step, backend, pre-strain.
+    progress : callable, optional
+        Called now and then with the simulated time reached, s.
+
+    Returns
+    -------
+    hoistcore.results.TimeHistory
+        Channels u1, u2, uc (m, dynamic displacement, downward positive), ac (m/s^2,
+        total conveyance acceleration, downward positive), T1, T2 (N, rope tension at
+        the lever), lever_angle (rad), released1, released2 on ``scenario.times()``.
+        After Ctrl-C, the samples computed so far with ``meta["partial"] = True`` and
+        ``meta["stop_reason"] = "interrupted"``.
+
+    Raises
+    ------
+    hoistcore.errors.ScenarioError
+        If the lumped settings do not fit the scenario.
+    hoistcore.errors.SimulationError
+        If the run diverges; its ``partial`` attribute holds the samples so far (or None).
+    hoistcore.errors.HoistError
+        If the backend is not available.
+    """
+    model = build_model(scenario)
+    backend = get_backend(scenario.lumped.backend)
+    start = time.perf_counter()
+    record = backend.run(model, progress)
+    wall = time.perf_counter() - start
+    history = to_time_history(scenario, model, record, backend.name, wall)
+    if record.stop_reason == "diverged":
+        error = SimulationError(f"lumped model ({backend.name}): {record.message}")
+        error.partial = history
+        raise error
+    return history
+
+
+def to_time_history(
+    scenario: Scenario, model: ChainModel, record: RunRecord, backend: str, wall_time: float
+) -> TimeHistory | None:
+    """Turn a backend's raw samples into the shared output channels.
+
+    The dynamic displacement is measured from the quasi-static state of the same
+    discrete chain: same released segments and the same pay-out (a static hang gives 0).
+    Returns None when there is not a single sample.
+    """
+    n = record.samples
+    if n == 0:
+        return None
+    raw = record.arrays()
+    t = model.output_times[:n]
+    stride = model.output_stride
+    released = raw["released"]
+    u = np.empty((n, 2))
+    for i, chain in enumerate(model.ropes):
+        reference = chain.reference_end(model.pay_out[i, : n * stride : stride], released[:, i])
+        u[:, i] = raw["end_depth"][:, i] - reference
+    accel = raw["end_acceleration"]
+    tension = model.lever.rope_forces(accel)
+    tilt = raw["end_depth"][:, 1] - raw["end_depth"][:, 0]
+    channels = {
+        "u1": u[:, 0],
+        "u2": u[:, 1],
+        "uc": u.mean(axis=1),
+        "ac": accel.mean(axis=1),
+        "T1": tension[:, 0],
+        "T2": tension[:, 1],
+        "lever_angle": np.arcsin(np.clip(tilt / model.lever.length, -1.0, 1.0)),
+        "released1": released[:, 0].astype(float),
+        "released2": released[:, 1].astype(float),
+    }
+    settings = scenario.lumped
+    partial = record.stop_reason != "completed"
+    meta = {
+        "model": "lumped",
+        "scenario": scenario.name,
+        "backend": backend,
+        "segment_length": settings.segment_length,
+        "time_step": model.time_step,
+        "prestrain": settings.prestrain,
+        "wall_time_s": wall_time,
+        "steps": record.steps,
+        "steps_per_s": record.steps / wall_time if wall_time > 0 else float("nan"),
+        "partial": partial,
+        "stop_reason": record.stop_reason,
+    }
+    if record.message:
+        meta["message"] = record.message
+    return TimeHistory(t=t, channels=channels, meta=meta)

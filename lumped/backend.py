@@ -1,0 +1,66 @@
+"""What a multibody engine must provide to run the lumped model, and what it returns."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+from hoistcore.results import Progress
+from lumped.model import ChainModel
+
+
+@dataclass
+class RunRecord:
+    """Raw samples of one run, taken at the model's output times.
+
+    Parameters
+    ----------
+    end_depth, end_velocity, end_acceleration : list of tuple of float
+        (rope 1, rope 2) depth (m), velocity (m/s) and acceleration (m/s^2) of the rope
+        ends (the lever ends), one entry per sample.
+    released : list of tuple of int
+        Released segments per rope at each sample.
+    steps : int
+        Integration steps completed.
+    stop_reason : str
+        "completed", "interrupted" or "diverged".
+    message : str
+        Why the run stopped early (empty when completed).
+    """
+
+    end_depth: list[tuple[float, float]] = field(default_factory=list)
+    end_velocity: list[tuple[float, float]] = field(default_factory=list)
+    end_acceleration: list[tuple[float, float]] = field(default_factory=list)
+    released: list[tuple[int, int]] = field(default_factory=list)
+    steps: int = 0
+    stop_reason: str = "completed"
+    message: str = ""
+
+    @property
+    def samples(self) -> int:
+        return len(self.end_depth)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The samples as arrays of shape (samples, 2)."""
+        return {
+            "end_depth": np.array(self.end_depth, dtype=float).reshape(-1, 2),
+            "end_velocity": np.array(self.end_velocity, dtype=float).reshape(-1, 2),
+            "end_acceleration": np.array(self.end_acceleration, dtype=float).reshape(-1, 2),
+            "released": np.array(self.released, dtype=int).reshape(-1, 2),
+        }
+
+
+class LumpedBackend(Protocol):
+    """A multibody engine that integrates a :class:`~lumped.model.ChainModel`.
+
+    ``run`` integrates from t = 0 over ``model.step_times`` and fills a
+    :class:`RunRecord` at every ``model.output_times`` entry it reaches. It must not
+    raise on divergence or Ctrl-C: it stops, sets ``stop_reason`` ("diverged" or
+    "interrupted") and ``message``, and returns what it has.
+    """
+
+    name: str
+
+    def run(self, model: ChainModel, progress: Progress | None = None) -> RunRecord: ...

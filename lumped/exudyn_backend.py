@@ -1,0 +1,325 @@
+"""Exudyn backend: the chain model as 1D nodes, point masses and coordinate spring-dampers.
+
+Three choices make it fast (measured on the full paper run, 2 x 1502 segments; see
+``benchmarks/bench_lumped.py``):
+
+* No constraints. A wound segment does nothing until its release, so it is not held
+  at all: it is a free, unloaded, unconnected Node1D at rest, a trivial diagonal block
+  of the Newton matrix. The sheave acts only through the top bushing, between the top
+  released segment and the first wound one (the anchor, at l_i(t) - P). That bushing is
+  a spring-damper from ground whose position and velocity offsets follow the anchor.
+  At a release the segment gets the sheave's position and velocity, its bushing to the
+  segment below is switched on, and the top bushing moves up one segment.
+* No loads. The model is integrated in a freely falling frame, y' = y - g t^2 / 2, in
+  which uniform gravity vanishes for every body (exact); the anchor offsets carry the
+  frame's motion instead. 3000 coordinate loads cost more per step than the 3000
+  masses, and wound segments would otherwise need their gravity switched on at release.
+* A constant Jacobian between releases, so the modified Newton method of Exudyn's
+  generalized-alpha solver factorizes only at releases (about 20 per second).
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+from contextlib import contextmanager
+from dataclasses import dataclass
+
+import numpy as np
+
+from hoistcore.errors import HoistError
+from hoistcore.results import Progress
+from lumped.backend import RunRecord
+from lumped.model import ChainModel
+
+#: Newton relative tolerance; 1e-8 stalls with bushing stiffness near 5e8 N/m
+NEWTON_TOLERANCE = 1e-6
+#: generalized-alpha spectral radius: damps the chain's kHz modes, keeps the slow ones
+SPECTRAL_RADIUS = 0.8
+#: simulated seconds between progress callbacks
+PROGRESS_INTERVAL = 0.5
+
+
+def import_exudyn():
+    """Import exudyn, or explain how to install it."""
+    try:
+        import exudyn
+        import exudyn.itemInterface
+    except ImportError:
+        raise HoistError(
+            "the lumped model's Exudyn backend needs exudyn: pip install 'hoist-xval[exudyn]'"
+        ) from None
+    return exudyn
+
+
+@contextmanager
+def _interrupt_flag():
+    """Turn Ctrl-C into a flag the step callback polls, so the run stops between steps.
+
+    A KeyboardInterrupt raised inside Exudyn's C++ loop would abort the solve and lose
+    the samples.
+    """
+    flag = {"set": False}
+    if threading.current_thread() is not threading.main_thread():
+        yield flag
+        return
+
+    def handler(signum, frame):
+        flag["set"] = True
+
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        yield flag
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+@dataclass
+class _RopeItems:
+    """Exudyn item numbers of one rope, and its release state.
+
+    ``nodes[c]``, ``bushings[c]`` (segment c to c + 1) and ``top_springs[c]`` (segment
+    c to the anchor) use 0-based segment indices; ``coordinate[c]`` is the ODE2 index.
+    """
+
+    nodes: list[int]
+    bushings: list[int]
+    top_springs: list[int]
+    released: int
+    coordinate: list[int] | None = None
+
+
+class ExudynBackend:
+    """Runs a :class:`~lumped.model.ChainModel` with Exudyn's generalized-alpha solver.
+
+    Parameters
+    ----------
+    threads : int
+        Exudyn worker threads (1 is fastest here: the per-step work is too small to
+        split).
+    """
+
+    name = "exudyn"
+
+    def __init__(self, threads: int = 1):
+        self.threads = threads
+
+    def run(self, model: ChainModel, progress: Progress | None = None) -> RunRecord:
+        exu = import_exudyn()
+        system = exu.SystemContainer()
+        mbs = system.AddSystem()
+        ropes = self._build(exu.itemInterface, exu, mbs, model)
+        mbs.Assemble()
+        for rope in ropes:
+            rope.coordinate = [mbs.GetNodeODE2Index(n) for n in rope.nodes]
+        record = RunRecord()
+        with _interrupt_flag() as interrupt:
+            step = _StepControl(mbs, exu, model, ropes, record, progress, interrupt)
+            mbs.SetPreStepUserFunction(step)
+            try:
+                ok = mbs.SolveDynamic(self._settings(exu, model))
+            except (RuntimeError, SystemError, ValueError) as exc:
+                ok = False
+                record.stop_reason = "diverged"
+                record.message = f"Exudyn stopped near t = {step.time:.3f} s: {exc}"
+            step.finish(ok)
+        return record
+
+    def _build(self, items, exu, mbs, model: ChainModel) -> list[_RopeItems]:
+        ground = mbs.AddNode(items.NodePointGround())
+        ground_marker = mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+        initial = [model.initial_state(i) for i in range(2)]
+        ends = [
+            mbs.AddNode(
+                items.Node1D(
+                    referenceCoordinates=[0.0],
+                    initialCoordinates=[depth[0]],
+                    initialVelocities=[speed],
+                )
+            )
+            for _, depth, speed in initial
+        ]
+        # segment 1 of each rope is pinned to its lever end: one body with the lever
+        end_mass = model.lever.mass_matrix + np.diag([c.segment_mass for c in model.ropes])
+        mbs.AddObject(
+            items.ObjectGenericODE2(
+                nodeNumbers=ends, massMatrix=exu.MatrixContainer(end_mass), forceVector=[0.0, 0.0]
+            )
+        )
+        ropes = []
+        for i, chain in enumerate(model.ropes):
+            released, depth, speed = initial[i]
+            nodes = [ends[i]]
+            for c in range(1, chain.segments):
+                hanging = c < released
+                node = mbs.AddNode(
+                    items.Node1D(
+                        referenceCoordinates=[0.0],
+                        initialCoordinates=[depth[c] if hanging else -chain.wound_offset[c]],
+                        initialVelocities=[speed if hanging else 0.0],
+                    )
+                )
+                mbs.AddObject(items.Mass1D(nodeNumber=node, mass=chain.segment_mass))
+                nodes.append(node)
+            markers = [
+                mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
+                for node in nodes
+            ]
+            bushings = [
+                mbs.AddObject(
+                    items.CoordinateSpringDamper(
+                        markerNumbers=[markers[c + 1], markers[c]],
+                        stiffness=chain.axial_stiffness,
+                        damping=chain.bushing_damping,
+                        offset=chain.segment_length,
+                        activeConnector=c + 1 < released,
+                    )
+                )
+                for c in range(len(nodes) - 1)
+            ]
+            # the Ext variant has a velocity offset: the anchor moves with the sheave
+            top_springs = [
+                mbs.AddObject(
+                    items.CoordinateSpringDamperExt(
+                        markerNumbers=[ground_marker, markers[c]],
+                        stiffness=chain.axial_stiffness,
+                        damping=chain.bushing_damping,
+                        activeConnector=c == released - 1,
+                    )
+                )
+                for c in range(len(nodes) - 1)
+            ]
+            ropes.append(_RopeItems(nodes, bushings, top_springs, released))
+        return ropes
+
+    def _settings(self, exu, model: ChainModel):
+        settings = exu.SimulationSettings()
+        settings.solution.file.write = False
+        settings.solution.sensors.active = False
+        ti = settings.timeIntegration
+        ti.numberOfSteps = model.steps
+        ti.endTime = float(model.step_times[-1])
+        ti.verboseMode = 0
+        ti.adaptiveStep = False
+        ti.newton.useModifiedNewton = True
+        ti.newton.relativeTolerance = NEWTON_TOLERANCE
+        ti.generalizedAlpha.spectralRadius = SPECTRAL_RADIUS
+        ti.generalizedAlpha.computeInitialAccelerations = True
+        settings.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+        settings.parallel.numberOfThreads = self.threads
+        return settings
+
+
+class _StepControl:
+    """Pre-step callback: releases segments, samples outputs, drives the top bushings.
+
+    Exudyn calls it with t = t_(k+1), the end of the step about to be taken, while the
+    system state is still that of t_k.
+    """
+
+    def __init__(self, mbs, exu, model: ChainModel, ropes, record, progress, interrupt):
+        self.mbs, self.exu, self.model, self.ropes = mbs, exu, model, ropes
+        self.record, self.progress, self.interrupt = record, progress, interrupt
+        self.h = model.time_step
+        self.time = 0.0
+        self.next_progress = 0.0
+        self.ends = [rope.coordinate[0] for rope in ropes]
+        self.fall = 0.5 * model.gravity * model.step_times**2
+        self.fall_rate = model.gravity * model.step_times
+        # the solver evaluates initial accelerations before the first callback
+        for i in range(2):
+            self._drive(i, 0)
+
+    def __call__(self, mbs, t: float) -> bool:
+        k = int(round(t / self.h)) - 1
+        self.time = float(self.model.step_times[k])
+        try:
+            self._release_due(k)
+            if k % self.model.output_stride == 0 and not self._sample(k):
+                return False
+            for i in range(2):
+                self._drive(i, k + 1)
+            self.record.steps = k
+            if self.progress is not None and t >= self.next_progress:
+                self.progress(self.time)
+                self.next_progress = t + PROGRESS_INTERVAL
+        except KeyboardInterrupt:
+            self.interrupt["set"] = True
+        if self.interrupt["set"]:
+            self.record.stop_reason = "interrupted"
+            self.record.message = f"interrupted at t = {self.time:.3f} s"
+            return False
+        return True
+
+    def finish(self, ok: bool) -> None:
+        """Take the last sample after a completed solve, or note why it stopped."""
+        if self.record.stop_reason != "completed":
+            return
+        if not ok:
+            self.record.stop_reason = "diverged"
+            self.record.message = f"Exudyn's Newton iteration failed near t = {self.time:.3f} s"
+            return
+        k = self.model.steps
+        self.record.steps = k
+        self._release_due(k)
+        if self._sample(k) and self.progress is not None:
+            self.progress(float(self.model.step_times[k]))
+
+    def _sample(self, k: int) -> bool:
+        """Record the rope ends at t_k in the fixed frame; False if the state is not finite."""
+        data = self.mbs.systemData
+        q = data.GetODE2Coordinates()
+        v = data.GetODE2Coordinates_t()
+        a = data.GetODE2Coordinates_tt()
+        e1, e2 = self.ends
+        fall, rate, g = self.fall[k], self.fall_rate[k], self.model.gravity
+        depth = (float(q[e1] + fall), float(q[e2] + fall))
+        velocity = (float(v[e1] + rate), float(v[e2] + rate))
+        accel = (float(a[e1] + g), float(a[e2] + g))
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v)) and np.all(np.isfinite(a))):
+            self.record.stop_reason = "diverged"
+            self.record.message = f"the state became non-finite by t = {self.time:.3f} s"
+            return False
+        rec = self.record
+        rec.end_depth.append(depth)
+        rec.end_velocity.append(velocity)
+        rec.end_acceleration.append(accel)
+        rec.released.append((self.ropes[0].released, self.ropes[1].released))
+        return True
+
+    def _release_due(self, k: int) -> None:
+        """Release every segment that the sheave has brought to the tangent point by t_k."""
+        for i, rope in enumerate(self.ropes):
+            chain = self.model.ropes[i]
+            while self.model.pay_out[i, k] >= chain.wound_offset[rope.released]:
+                self._release(i, k)
+
+    def _release(self, i: int, k: int) -> None:
+        """Segment ``released`` (0-based) leaves the sheave at t_k with the sheave's state."""
+        mbs, rope, chain = self.mbs, self.ropes[i], self.model.ropes[i]
+        c = rope.released
+        if c >= len(rope.nodes) - 1:
+            raise HoistError(f"rope {i + 1}: ran out of modelled segments at t = {self.time} s")
+        data = mbs.systemData
+        q, v = data.GetODE2Coordinates(), data.GetODE2Coordinates_t()
+        q[rope.coordinate[c]] = self.model.pay_out[i, k] - chain.wound_offset[c] - self.fall[k]
+        v[rope.coordinate[c]] = self.model.pay_out_rate[i, k] - self.fall_rate[k]
+        # the step starts from StartOfStep: setting only Current makes the modified
+        # Newton method converge to a wrong state (a 28 m/s^2 spike at each release)
+        types = self.exu.ConfigurationType
+        for configuration in (types.Current, types.StartOfStep):
+            data.SetODE2Coordinates(q, configuration)
+            data.SetODE2Coordinates_t(v, configuration)
+        mbs.SetObjectParameter(rope.top_springs[c - 1], "activeConnector", False)
+        mbs.SetObjectParameter(rope.bushings[c - 1], "activeConnector", True)
+        mbs.SetObjectParameter(rope.top_springs[c], "activeConnector", True)
+        rope.released = c + 1
+
+    def _drive(self, i: int, k: int) -> None:
+        """Put the anchor of rope i (first wound segment) at its sheave state of t_k."""
+        rope, chain = self.ropes[i], self.model.ropes[i]
+        anchor = self.model.pay_out[i, k] - chain.wound_offset[rope.released] - self.fall[k]
+        speed = self.model.pay_out_rate[i, k] - self.fall_rate[k]
+        spring = rope.top_springs[rope.released - 1]
+        self.mbs.SetObjectParameter(spring, "offset", float(anchor + chain.segment_length))
+        self.mbs.SetObjectParameter(spring, "velocityOffset", float(speed))
