@@ -39,9 +39,7 @@ def rope_first_frequency(density, axial_stiffness, end_mass, length):
     Parameters as in :func:`rope_frequencies`; ``length`` may be an array, m.
     """
     lengths = np.atleast_1d(np.asarray(length, dtype=float))
-    out = np.array(
-        [rope_frequencies(density, axial_stiffness, end_mass, l_)[0] for l_ in lengths]
-    )
+    out = np.array([rope_frequencies(density, axial_stiffness, end_mass, l_)[0] for l_ in lengths])
     return out.reshape(np.shape(length))
 
 

@@ -29,9 +29,7 @@ def _derivatives(basis: str, modes: int, xi: np.ndarray) -> np.ndarray:
     )
     if basis == "paper":
         return sines
-    ramp = np.stack(
-        [xi, np.ones_like(xi), np.zeros_like(xi), np.zeros_like(xi)]
-    )[..., None]
+    ramp = np.stack([xi, np.ones_like(xi), np.zeros_like(xi), np.zeros_like(xi)])[..., None]
     return np.concatenate([ramp, sines], axis=2)
 
 
@@ -49,6 +47,7 @@ class BasisIntegrals:
     convection : int (1 - xi) phi_j phi_k'
     convection2 : int (1 - xi)^2 phi_j phi_k''
     material_rate : int (1 - xi) phi_j' phi_k''  (material strain rate, c w_xixi)
+    fixed_point_rate : int xi phi_j' phi_k''  (strain rate at fixed x, weak form)
     strong2 : int phi_j phi_k''  (paper's strong-form damping)
     strong3 : int xi phi_j phi_k'''  (paper's strong-form damping)
     load : int phi_j  (distributed inertial load)
@@ -60,6 +59,7 @@ class BasisIntegrals:
     convection: np.ndarray
     convection2: np.ndarray
     material_rate: np.ndarray
+    fixed_point_rate: np.ndarray
     strong2: np.ndarray
     strong3: np.ndarray
     load: np.ndarray
@@ -94,6 +94,7 @@ def basis_integrals(basis: str, modes: int) -> BasisIntegrals:
         convection=integral(1.0 - xi, phi, d1),
         convection2=integral((1.0 - xi) ** 2, phi, d2),
         material_rate=integral(1.0 - xi, d1, d2),
+        fixed_point_rate=integral(xi, d1, d2),
         strong2=integral(one, phi, d2),
         strong3=integral(xi, phi, d3),
         load=w @ phi,

@@ -7,9 +7,12 @@ For rope i of length l_i(t), speed v_i, acceleration a_i, with u_i = sum_k q_ik 
 * elasticity EA u_x integrated by parts; the boundary term at the rope end is replaced
   through the end condition by the lever and conveyance inertia, which couples the two
   ropes through the 2 x 2 end-mass matrix;
-* damping, either the paper's strong form mu EA u_txx (partial t at fixed x, no damping
-  force in the end condition) or Kelvin-Voigt on the material strain rate,
-  N = EA (u_x + mu D u_x / Dt), in the weak form with the end force including it.
+* damping, either the paper's mu EA u_txx (partial t at fixed x) or Kelvin-Voigt on the
+  material strain rate, N = EA (u_x + mu D u_x / Dt), in the weak form with the end
+  force including it. With the paper's sines the paper's damping is kept in its strong
+  form, as the paper does (no damping force in the end condition); the enriched basis
+  takes it in weak form, because the strong form leaves the end-strain function xi
+  undamped.
 
 The result is M(t) q'' + C(t) q' + K(t) q = F(t), linear in q, with coefficients that
 are scalar functions of (l_i, v_i, a_i) times the constant integrals of
@@ -95,7 +98,7 @@ class ParallelRopes:
         Returns
         -------
         mass, damping, stiffness : numpy.ndarray
-            Shape (N, 7): weights of the integrals in the order of
+            Shape (N, 8): weights of the integrals in the order of
             :attr:`integral_names`.
         load : numpy.ndarray
             Shape (N, n): the distributed inertial load -rho l a int phi, N.
@@ -106,13 +109,20 @@ class ParallelRopes:
         viscous, rate = mu * ea / l, mu * ea * v / l**2
         if self.damping_model == "material":
             # N = EA (u_x + mu Du_x/Dt), Du_x/Dt = (w_xit - v w_xi / l + c w_xixi) / l
-            damping_extra = (viscous, zero, zero, zero)
-            stiffness_extra = (ea / l - rate, rate, zero, zero)
+            damping_extra = (viscous, zero, zero, zero, zero)
+            stiffness_extra = (ea / l - rate, rate, zero, zero, zero)
+        elif self.integrals.basis == "paper":
+            # the paper's strong form -mu EA u_txx with
+            # u_txx = (w_xixit - 2 v w_xixi / l - xi v w_xixixi / l) / l^2
+            damping_extra = (zero, zero, zero, -viscous, zero)
+            stiffness_extra = (ea / l, zero, zero, 2.0 * rate, rate)
         else:
-            # -mu EA u_txx, u_txx = (w_xixit - 2 v w_xixi / l - xi v w_xixixi / l) / l^2
-            damping_extra = (zero, zero, -viscous, zero)
-            stiffness_extra = (ea / l, zero, 2.0 * rate, rate)
-        mass = (rho * l, zero, zero, zero, zero, zero, zero)
+            # a basis that represents the end strain takes the same partial-t damping in
+            # weak form, the damping force in the end condition (physics notes):
+            # u_xt = (w_xit - v w_xi / l - xi v w_xixi / l) / l
+            damping_extra = (viscous, zero, zero, zero, zero)
+            stiffness_extra = (ea / l - rate, zero, -rate, zero, zero)
+        mass = (rho * l, zero, zero, zero, zero, zero, zero, zero)
         damping = (zero, 2.0 * rho * v, zero, *damping_extra)
         stiffness = (zero, rho * (a - 2.0 * v**2 / l), rho * v**2 / l, *stiffness_extra)
         load = -(rho * l * a)[:, None] * self.integrals.load
@@ -124,19 +134,20 @@ class ParallelRopes:
         "convection2",
         "stiffness",
         "material_rate",
+        "fixed_point_rate",
         "strong2",
         "strong3",
     )
 
     @cached_property
     def _integral_stack(self) -> np.ndarray:
-        """The constant integrals of :attr:`integral_names`, flattened, shape (n^2, 7).
+        """The constant integrals of :attr:`integral_names`, flattened, shape (n^2, 8).
 
-        Stored this way round because (n^2 x 7) @ (7 x N) runs several times faster in
-        OpenBLAS than the (N x 7) @ (7 x n^2) product with the same result.
+        Stored this way round because (n^2 x 8) @ (8 x N) runs several times faster in
+        OpenBLAS than the (N x 8) @ (8 x n^2) product with the same result.
         """
         stack = np.stack([getattr(self.integrals, k) for k in self.integral_names])
-        return np.ascontiguousarray(stack.reshape(7, -1).T)
+        return np.ascontiguousarray(stack.reshape(len(self.integral_names), -1).T)
 
     @cached_property
     def _end_coupling(self) -> np.ndarray:

@@ -1,4 +1,5 @@
-from hoist.cli import main
 import sys
+
+from hoist.cli import main
 
 sys.exit(main())

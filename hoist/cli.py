@@ -46,7 +46,9 @@ def _scenario_arg(parser: argparse.ArgumentParser) -> None:
 
 
 def _output_overrides(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--t-end", type=float, metavar="T", help="end time, s (default: end of motion)")
+    parser.add_argument(
+        "--t-end", type=float, metavar="T", help="end time, s (default: end of motion)"
+    )
     parser.add_argument("--dt", type=float, metavar="DT", help="output sample interval, s")
 
 

@@ -228,8 +228,9 @@ class GalerkinSettings:
     basis : str
         "paper" (the paper's sines) or "enriched" (xi ahead of the sines).
     damping_model : str
-        "paper" (mu EA u_txx in strong form, Eq. 11) or "material" (Kelvin-Voigt on
-        the material strain rate, with the damping force in the end condition).
+        "paper" (mu EA u_txx, Eq. 11: strong form with the paper's basis, weak form with
+        the enriched one) or "material" (Kelvin-Voigt on the material strain rate, with
+        the damping force in the end condition, like the lumped model's bushings).
     time_step : float
         Integrator step, s; must divide the output interval.
     """

@@ -1,0 +1,86 @@
+"""The hoist command as a user runs it: files, exit codes, one-line errors."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from hoist.cli import main
+from hoistcore.results import TimeHistory
+
+
+def test_run_galerkin_writes_the_shared_columns(tmp_path, capsys):
+    """The CSV must carry t,u1,u2,uc,ac,T1,T2 on the output grid, and start from the
+    static state (u = 0, each end carrying half the suspended weight)."""
+    out = tmp_path / "r.csv"
+    assert main(["run", "galerkin", "paper-fig6", "--t-end", "2", "--out", str(out)]) == 0
+    header = out.read_text().splitlines()[0].split(",")
+    assert header[:7] == ["t", "u1", "u2", "uc", "ac", "T1", "T2"]
+    result = TimeHistory.load(out)
+    np.testing.assert_allclose(result.t, np.arange(201) * 0.01, atol=1e-12)
+    assert result["u1"][0] == 0.0
+    assert result["T1"][0] == pytest.approx(66501 / 2 * 9.81, rel=1e-6)
+    assert result.meta["basis"] == "paper"
+
+
+def test_run_galerkin_options_reach_the_solver(tmp_path):
+    out = tmp_path / "r.npz"
+    args = ["run", "galerkin", "paper-fig6", "--t-end", "1", "--modes", "6", "--basis", "enriched"]
+    args += [
+        "--damping-model",
+        "material",
+        "--dt",
+        "0.02",
+        "--field-points",
+        "5",
+        "--out",
+        str(out),
+    ]
+    assert main(args) == 0
+    result = TimeHistory.load(out)
+    assert result.meta["modes"] == 6 and result.meta["damping_model"] == "material"
+    assert len(result.t) == 51 and result.fields["u1"].shape == (51, 5)
+
+
+def test_freqs_json(capsys):
+    """The JSON keys users script against, and the paper's 0.4557 Hz at 1501 m."""
+    assert main(["freqs", "paper-fig6", "--length", "1501", "--basis", "enriched", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["coupled_hz"] == sorted(data["coupled_hz"])
+    assert len(data["rope_hz"]) == 2
+    assert data["rope_hz"][0][0] == pytest.approx(0.4557, rel=1e-3)
+
+
+def test_scenario_prints_loadable_toml(tmp_path, capsys):
+    assert main(["scenario", "paper-fig14"]) == 0
+    path = tmp_path / "s.toml"
+    path.write_text(capsys.readouterr().out)
+    assert main(["scenario", str(path)]) == 0
+
+
+@pytest.mark.parametrize(
+    "args, key",
+    [
+        (["run", "galerkin", "paper-fig6", "--modes", "0", "--out", "x.csv"], "galerkin.modes"),
+        (["run", "galerkin", "no-such", "--out", "x.csv"], "neither a file nor a preset"),
+        (["run", "galerkin", "paper-fig6", "--out", "x.txt"], "--out"),
+        (["run", "galerkin", "paper-fig6", "--dt", "-1", "--out", "x.csv"], "output.dt"),
+        (["freqs", "paper-fig6", "--length", "0"], "length"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(args, key, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    assert key in err and "Traceback" not in err and len(err.splitlines()) == 1
+
+
+def test_installed_entry_point_has_help():
+    """Every subcommand answers --help (exit 0) through the installed console script."""
+    for sub in (["run", "galerkin"], ["run", "lumped"], ["freqs"], ["scenario"]):
+        done = subprocess.run(
+            [sys.executable, "-m", "hoist", *sub, "--help"], capture_output=True, text=True
+        )
+        assert done.returncode == 0 and "usage:" in done.stdout
