@@ -84,14 +84,17 @@ def _unit(metric: str, channel: str) -> str:
 
 def gate_lines(results: list[GateResult]) -> list[str]:
     """One line per gate: channel, metric, actual, tolerance, verdict, reason."""
-    header = f"{'channel':<7} {'metric':<24} {'actual':>12} {'tolerance':>12}  verdict  reason"
+    header = (
+        f"{'channel':<7} {'metric':<24} {'actual':>12} {'unit':<6} {'tolerance':>11}  "
+        "verdict  reason"
+    )
     lines = [header, "-" * len(header)]
     for r in results:
         g = r.gate
         unit = _unit(g.metric, g.channel)
         lines.append(
-            f"{g.channel:<7} {g.metric:<24} {r.actual:>12.5g} {g.tolerance:>12}  "
-            f"{r.verdict:<7}  {g.reason} [{unit}]"
+            f"{g.channel:<7} {g.metric:<24} {r.actual:>12.6g} {unit:<6} {g.tolerance:>11}  "
+            f"{r.verdict:<7}  {g.reason}"
         )
     failed = sum(not r.passed for r in results)
     lines.append(
@@ -112,7 +115,9 @@ def metric_lines(comparison: Comparison) -> list[str]:
     ]
     for metric in METRICS:
         mark = "" if metric in SYMMETRIC_METRICS else " *"
-        values = "".join(f"{comparison.value(c, metric):>{width}.4g}" for c in channels)
+        # correlations near 1 need fixed decimals: 0.99997 must not print as 1
+        spec = ".6f" if metric == "correlation" else ".4g"
+        values = "".join(f"{comparison.value(c, metric):>{width}{spec}}" for c in channels)
         lines.append(f"{metric + mark:<24}{values}  {METRIC_UNITS[metric]}")
     lines.append(
         "* normalised by the reference model; the other metrics are symmetric. max_error is "

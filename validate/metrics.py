@@ -217,24 +217,25 @@ def dominant_frequency(t: np.ndarray, x: np.ndarray, window_s: float) -> Frequen
     hop = max(n_win // 2, 1)
     n_fft = 1 << int(np.ceil(np.log2(8 * n_win)))
     freqs = np.fft.rfftfreq(n_fft, dt)
-    lowest = np.searchsorted(freqs, 1.0 / (n_win * dt))
-    taper = np.hanning(n_win)
+    lowest = int(np.searchsorted(freqs, 1.0 / (n_win * dt)))
+    starts = np.arange(0, len(t) - n_win + 1, hop)
+    segs = np.lib.stride_tricks.sliding_window_view(x, n_win)[starts]
     ramp = np.arange(n_win) - 0.5 * (n_win - 1)
-    centres, found, energies = [], [], []
-    for start in range(0, len(t) - n_win + 1, hop):
-        seg = x[start : start + n_win]
-        seg = seg - seg.mean() - ramp * np.dot(ramp, seg) / np.dot(ramp, ramp)
-        spectrum = np.abs(np.fft.rfft(seg * taper, n_fft))
-        k = lowest + int(np.argmax(spectrum[lowest:]))
-        shift = 0.0
-        if 0 < k < len(spectrum) - 1 and spectrum[k] > 0.0:
-            lo, mid, hi = np.log(spectrum[k - 1 : k + 2] + 1e-300)
-            denom = lo - 2.0 * mid + hi
-            shift = 0.5 * (lo - hi) / denom if denom < 0.0 else 0.0
-        centres.append(t[start] + 0.5 * (n_win - 1) * dt)
-        found.append(freqs[k] + shift * (freqs[1] - freqs[0]))
-        energies.append(float(np.dot(seg, seg)))
-    return FrequencyTrack(np.array(centres), np.array(found), np.array(energies))
+    segs = segs - segs.mean(axis=1, keepdims=True)
+    segs = segs - np.outer(segs @ ramp / np.dot(ramp, ramp), ramp)
+    spectrum = np.abs(np.fft.rfft(segs * np.hanning(n_win), n_fft, axis=1))
+    k = lowest + np.argmax(spectrum[:, lowest:], axis=1)
+    inner = (k > 0) & (k < len(freqs) - 1)
+    kk = np.clip(k, 1, len(freqs) - 2)
+    rows = np.arange(len(starts))
+    lo, mid, hi = (np.log(spectrum[rows, kk + d] + 1e-300) for d in (-1, 0, 1))
+    denom = lo - 2.0 * mid + hi
+    with np.errstate(divide="ignore", invalid="ignore"):
+        shift = np.where(inner & (denom < 0.0), 0.5 * (lo - hi) / denom, 0.0)
+    centres = t[starts] + 0.5 * (n_win - 1) * dt
+    found = freqs[k] + shift * (freqs[1] - freqs[0])
+    energies = np.einsum("ij,ij->i", segs, segs)
+    return FrequencyTrack(centres, found, energies)
 
 
 def dominant_frequency_diff(reference: FrequencyTrack, other: FrequencyTrack) -> float:

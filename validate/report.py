@@ -269,18 +269,29 @@ def metrics_page(plt, v: Validation):
 
 
 def convergence_page(plt, v: Validation):
-    """Refinement table and log-log plot of rel_l2 (u1, u2) against degrees of freedom."""
+    """Refinement table and log-log plots of rel_l2 (u1, u2) against the refinement."""
     study = v.convergence
     fig = plt.figure(figsize=PAGE)
     fig.suptitle(f"Convergence against the finest lumped run ({study.finest})")
-    ax = fig.add_axes([0.07, 0.1, 0.45, 0.78])
-    markers = {"galerkin-paper": "o", "galerkin-enriched": "s", "lumped": "^", "as-specified": "x"}
+    axes = {
+        "galerkin": fig.add_axes([0.06, 0.1, 0.27, 0.78]),
+        "lumped": fig.add_axes([0.39, 0.1, 0.2, 0.78]),
+    }
+    markers = {
+        "as-specified": "x",
+        "galerkin-paper": "o",
+        "galerkin-enriched": "s",
+        "lumped-dx": "^",
+        "lumped-dt": "v",
+    }
     for family in dict.fromkeys(r.family for r in study.rows):
         rows = [r for r in study.rows if r.family == family]
-        dof = [r.dof for r in rows]
+        lumped = family.startswith("lumped")
+        x = [r.level / study.finest_levels[family] if lumped else r.level for r in rows]
+        ax = axes["lumped" if lumped else "galerkin"]
         for ch, ls in (("u1", "-"), ("u2", "--")):
             ax.loglog(
-                dof,
+                x,
                 [r.rel_l2[ch] for r in rows],
                 linestyle=ls,
                 marker=markers.get(family, "d"),
@@ -288,21 +299,25 @@ def convergence_page(plt, v: Validation):
                 markerfacecolor="none" if ch == "u2" else "black",
                 label=f"{family} {ch}",
             )
-    ax.set_xlabel("degrees of freedom per rope (n, or l_max / dx)")
-    ax.set_ylabel("relative L2 error against finest lumped run")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7)
-    lines = [f"{'level':<28}{'rel_l2 u1':>10}{'rel_l2 u2':>10}{'corr u1':>10}{'wall s':>8}"]
+    axes["galerkin"].set_xlabel("Galerkin trial functions per rope n")
+    axes["galerkin"].set_ylabel("relative L2 error against the finest lumped run")
+    axes["lumped"].set_xlabel("lumped dx or h / finest value")
+    axes["lumped"].invert_xaxis()  # finer to the right, as on the Galerkin axis
+    for ax in axes.values():
+        ax.grid(alpha=0.3, which="both")
+        if ax.has_data():
+            ax.legend(fontsize=7)
+    lines = [f"{'level':<26}{'rel_l2 u1':>10}{'rel_l2 u2':>10}{'corr u1':>9}{'wall s':>7}"]
     for r in study.rows:
         lines.append(
-            f"{r.label:<28}{r.rel_l2['u1']:>10.4g}{r.rel_l2['u2']:>10.4g}"
-            f"{r.correlation['u1']:>10.5f}{r.wall_time_s:>8.1f}"
+            f"{r.label:<26}{r.rel_l2['u1']:>10.4g}{r.rel_l2['u2']:>10.4g}"
+            f"{r.correlation['u1']:>9.5f}{r.wall_time_s:>7.1f}"
         )
     lines += ["", f"allowed worsening per refinement: {study.slack:g}"]
     violations = study.violations()
     lines += ["verdict: " + ("converging" if not violations else "NOT CONVERGING")]
     lines += violations
-    fig.text(0.55, 0.88, "\n".join(lines), family="monospace", fontsize=7.5, va="top")
+    fig.text(0.62, 0.88, "\n".join(lines), family="monospace", fontsize=7, va="top")
     return fig
 
 

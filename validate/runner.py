@@ -155,11 +155,10 @@ class ConvergenceRow:
     Attributes
     ----------
     family : str
-        "galerkin-paper", "galerkin-enriched" or "lumped".
+        "galerkin-paper", "galerkin-enriched", "lumped-dx" (segment length),
+        "lumped-dt" (time step) or "as-specified" (the file's own [galerkin]).
     level : float
-        Trial functions per rope (Galerkin) or segment length in m (lumped).
-    dof : float
-        Degrees of freedom per rope at the longest rope: n, or l_max / dx.
+        Trial functions per rope (Galerkin), segment length in m or time step in s.
     rel_l2 : dict of str to float
         Relative L2 error of u1 and u2 against the finest lumped run.
     correlation : dict of str to float
@@ -170,15 +169,16 @@ class ConvergenceRow:
 
     family: str
     level: float
-    dof: float
     rel_l2: dict[str, float]
     correlation: dict[str, float]
     wall_time_s: float
 
     @property
     def label(self) -> str:
-        if self.family == "lumped":
+        if self.family == "lumped-dx":
             return f"lumped dx = {self.level:g} m"
+        if self.family == "lumped-dt":
+            return f"lumped h = {self.level * 1e3:g} ms"
         return f"{self.family} n = {self.level:g}"
 
     @property
@@ -197,11 +197,16 @@ class ConvergenceStudy:
         In the order run, coarse to fine within each family.
     slack : float
         Allowed worsening per refinement (see ``[validate] convergence_slack``).
+    finest : str
+        Description of the reference run.
+    finest_levels : dict of str to float
+        Segment length (m) and time step (s) of the reference run, by family.
     """
 
     rows: list[ConvergenceRow]
     slack: float
     finest: str = ""
+    finest_levels: dict[str, float] = field(default_factory=dict)
 
     def violations(self) -> list[str]:
         """Refinements that made the agreement worse by more than the slack."""
@@ -229,6 +234,9 @@ def convergence_study(
 ) -> ConvergenceStudy:
     """Run the refinement levels of ``[validate]`` and compare each with ``finest``.
 
+    Galerkin levels keep the compared damping form, so only the basis is refined; the
+    lumped levels coarsen one setting at a time (segment length, then time step).
+
     Parameters
     ----------
     scenarios : dict of str to Scenario
@@ -241,52 +249,51 @@ def convergence_study(
         paper's n = 10 with its damping form), added as a row of family "as-specified"
         when they differ from every level of the study.
     """
-    scenario = scenarios["lumped"]
-    v = scenario.validate
-    against = scenario.replace("validate", reference="lumped")
-    dx = scenario.lumped.segment_length
-    l_max = float(
-        max(scenario.rope_kinematics(i, scenario.times()).position.max() for i in range(2))
-    )
-    levels = [("galerkin-paper", "paper", n) for n in v.convergence_paper_modes]
-    levels += [("galerkin-enriched", "enriched", n) for n in v.convergence_enriched_modes]
-    lengths = v.convergence_segment_lengths or (4.0 * dx, 2.0 * dx)
-    levels += [("lumped", None, d) for d in sorted(lengths, reverse=True)]
-    studied = {(b, n, scenarios["galerkin"].galerkin.damping_model) for _, b, n in levels}
-    if as_specified is not None:
-        key = (as_specified.basis, as_specified.modes, as_specified.damping_model)
-        if key not in studied:
-            levels.insert(0, ("as-specified", as_specified, as_specified.modes))
+    lumped_scenario, galerkin_scenario = scenarios["lumped"], scenarios["galerkin"]
+    v = lumped_scenario.validate
+    damping = galerkin_scenario.galerkin.damping_model
+    levels: list[tuple[str, dict, float]] = []
+    if as_specified is not None and (as_specified.basis, as_specified.damping_model) != (
+        "enriched",
+        damping,
+    ):
+        settings = {"modes": as_specified.modes, "basis": as_specified.basis}
+        settings["damping_model"] = as_specified.damping_model
+        levels.append(("as-specified", settings, as_specified.modes))
+    levels += [
+        ("galerkin-paper", {"modes": n, "basis": "paper"}, n) for n in v.convergence_paper_modes
+    ]
+    levels += [
+        ("galerkin-enriched", {"modes": n, "basis": "enriched"}, n)
+        for n in v.convergence_enriched_modes
+    ]
+    levels += [
+        ("lumped-dx", {"segment_length": d}, d)
+        for d in sorted(v.convergence_segment_lengths, reverse=True)
+    ]
+    levels += [
+        ("lumped-dt", {"time_step": h}, h) for h in sorted(v.convergence_time_steps, reverse=True)
+    ]
+    against = lumped_scenario.replace("validate", reference="lumped")
     rows = []
-    for family, basis, level in levels:
-        if isinstance(basis, GalerkinSettings):
-            variant = scenarios["galerkin"].replace("galerkin", **_plain_settings(basis))
-            history = run_model("galerkin", variant, f"{family} n={level}")
-            dof = level
-        elif basis is None:
-            variant = scenario.replace("lumped", segment_length=level)
-            history = run_model("lumped", variant, f"lumped dx={level:g} m")
-            dof = l_max / level
-        else:
-            variant = scenarios["galerkin"].replace("galerkin", modes=level, basis=basis)
-            history = run_model("galerkin", variant, f"{family} n={level}")
-            dof = level
+    for family, settings, level in levels:
+        model = "lumped" if family.startswith("lumped") else "galerkin"
+        variant = scenarios[model].replace(model, **settings)
+        history = run_model(model, variant, ConvergenceRow(family, level, {}, {}, 0.0).label)
         cmp = compare_pair(finest, history, against, ("lumped", family), ("u1", "u2"))
         rows.append(
             ConvergenceRow(
                 family=family,
                 level=level,
-                dof=dof,
                 rel_l2={ch: cmp.value(ch, "rel_l2") for ch in ("u1", "u2")},
                 correlation={ch: cmp.value(ch, "correlation") for ch in ("u1", "u2")},
                 wall_time_s=float(history.meta.get("wall_time_s", np.nan)),
             )
         )
-    return ConvergenceStudy(rows, v.convergence_slack, f"lumped dx = {dx:g} m")
-
-
-def _plain_settings(settings: GalerkinSettings) -> dict:
-    return {f: getattr(settings, f) for f in ("modes", "basis", "damping_model", "time_step")}
+    lumped = lumped_scenario.lumped
+    finest_label = f"lumped dx = {lumped.segment_length:g} m, h = {lumped.time_step * 1e3:g} ms"
+    finest_levels = {"lumped-dx": lumped.segment_length, "lumped-dt": lumped.time_step}
+    return ConvergenceStudy(rows, v.convergence_slack, finest_label, finest_levels)
 
 
 # --- resonance passages ---------------------------------------------------------------

@@ -66,3 +66,9 @@ def pair(scenario):
         "galerkin": synthetic(scenario, "galerkin"),
         "lumped": synthetic(scenario, "lumped", gain=1.01, lag=0.002, ripple=0.05),
     }
+
+
+@pytest.fixture
+def synthesize():
+    """The :func:`synthetic` factory, for tests that need results of their own."""
+    return synthetic

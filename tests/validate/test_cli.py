@@ -1,0 +1,149 @@
+"""`hoist validate` and `hoist suite` through argparse, with stored synthetic results."""
+
+import argparse
+import importlib.util
+
+import pytest
+
+from hoistcore.errors import HoistError, ScenarioError
+from validate.cli import register
+from validate.runner import perturbed
+from validate.suite import load_suite, suite_path
+
+
+def run(argv):
+    parser = argparse.ArgumentParser(prog="hoist")
+    register(parser.add_subparsers(dest="command", required=True))
+    args = parser.parse_args(argv)
+    return args.func(args)
+
+
+@pytest.fixture
+def files(scenario, synthesize, tmp_path):
+    path = tmp_path / "case.toml"
+    path.write_text(scenario.to_toml())
+    synthesize(scenario, "galerkin").save(tmp_path / "g.csv")
+    synthesize(scenario, "lumped", gain=1.01, ripple=0.05).save(tmp_path / "l.csv")
+    synthesize(scenario, "lumped", gain=1.2).save(tmp_path / "bad.npz")
+    return tmp_path
+
+
+def test_validate_with_stored_results_passes(files, capsys):
+    """Agreeing files exit 0 and print table, verdict lines and exports; fails on a wrong code."""
+    code = run(
+        [
+            "validate",
+            str(files / "case.toml"),
+            "--galerkin",
+            str(files / "g.csv"),
+            "--lumped",
+            str(files / "l.csv"),
+            "--no-convergence",
+            "--no-report",
+            "--out",
+            str(files / "out"),
+        ]
+    )
+    out = capsys.readouterr().out
+    assert code == 0
+    assert "russell_comprehensive" in out and "2 of 2 gates passed" in out and "PASS" in out
+    assert {p.name for p in (files / "out").iterdir()} >= {
+        "galerkin.csv",
+        "lumped.csv",
+        "metrics.csv",
+        "scenario.toml",
+    }
+
+
+def test_validate_fails_on_disagreement(files, capsys):
+    """A 20 % amplitude error exits 1 and names the failed gate; fails if the gate is ignored."""
+    code = run(
+        [
+            "validate",
+            str(files / "case.toml"),
+            "--galerkin",
+            str(files / "g.csv"),
+            "--lumped",
+            str(files / "bad.npz"),
+            "--no-convergence",
+            "--no-report",
+            "--out",
+            str(files / "out"),
+        ]
+    )
+    out = capsys.readouterr().out
+    assert code == 1 and "FAIL" in out and "1 FAILED" in out
+
+
+def test_validate_bad_input_raises(files):
+    """Bad input raises HoistError (the main CLI turns it into exit code 2)."""
+    with pytest.raises(HoistError, match="not found"):
+        run(
+            [
+                "validate",
+                str(files / "case.toml"),
+                "--galerkin",
+                str(files / "none.csv"),
+                "--lumped",
+                str(files / "l.csv"),
+                "--no-convergence",
+            ]
+        )
+    with pytest.raises(ScenarioError, match="neither a file nor a preset"):
+        run(["validate", "no-such-scenario"])
+
+
+def test_perturb_changes_one_model_only(scenario):
+    """`lumped:rope.axial_stiffness=...` changes the lumped scenario only; bad syntax is refused."""
+    both = perturbed(scenario, ["lumped:rope.axial_stiffness=[5e8, 5e8]"])
+    assert both["lumped"].rope.axial_stiffness == (5e8, 5e8)
+    assert both["galerkin"] is scenario
+    for bad in [
+        "rope.axial_stiffness=1",
+        "lumped:rope.stiff=1",
+        "lumped:rope.density=[",
+        "lumped:rope.density=-1",
+    ]:
+        with pytest.raises(ScenarioError):
+            perturbed(scenario, [bad])
+
+
+def test_shipped_suites_load():
+    """Both tiers parse and name existing scenarios; fails if a suite file is broken."""
+    for tier in ("ci", "full"):
+        suite = load_suite(suite_path(tier))
+        assert suite.cases
+    assert any(c.expect == "fail" for c in load_suite(suite_path("ci")).cases)
+
+
+def test_suite_rejects_unknown_keys(tmp_path):
+    """A misspelt case key is an input error naming it."""
+    path = tmp_path / "s.toml"
+    path.write_text('[[case]]\nname = "a"\nscenario = "paper-fig6"\nexpected = "fail"\n')
+    with pytest.raises(ScenarioError, match="expected"):
+        load_suite(path)
+
+
+@pytest.mark.skipif(
+    importlib.util.find_spec("exudyn") is None, reason="needs the exudyn extra (lumped model)"
+)
+def test_real_models_short_run_and_wrong_stiffness(tmp_path, capsys):
+    """The two real models agree on a 6 s start of the CI shaft and a 10 % EA error fails.
+
+    Fails if either solver changed its physics or the gates stopped catching a wrong EA.
+    """
+    from hoistcore.scenario import load_scenario
+    from validate.runner import compared_scenario, validate_scenario
+
+    base = load_scenario(str(suite_path("ci").parent / "ci-short-lowering.toml"))
+    short = compared_scenario(base.replace("output", t_end=6.0)).replace(
+        "validate", convergence=False, window_s=3.0
+    )
+    good = validate_scenario(short)
+    assert good.comparison.value("u1", "rel_l2") < 0.05, good.comparison.value("u1", "rel_l2")
+    bad = validate_scenario(
+        short,
+        histories={"galerkin": good.histories["galerkin"]},
+        perturb=["lumped:rope.axial_stiffness=[5.3834e8, 5.3834e8]"],
+    )
+    assert not bad.passed

@@ -1,0 +1,167 @@
+"""The ``hoist validate`` and ``hoist suite`` subcommands.
+
+:func:`register` adds both to the main CLI's subparsers. Handlers return the exit code:
+0 when every gate is within tolerance, 1 when a check failed (or a run stopped early),
+and they raise :class:`~hoistcore.errors.HoistError` for bad input, which the main CLI
+prints as one line with exit code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from hoistcore.errors import SimulationError
+from hoistcore.results import TimeHistory
+from hoistcore.scenario import load_scenario
+
+
+def register(subparsers) -> None:
+    """Add the ``validate`` and ``suite`` subcommands to an argparse subparsers object."""
+    p = subparsers.add_parser(
+        "validate",
+        help="run the Galerkin and the lumped model on one scenario and check their agreement",
+        description=(
+            "Run both models (or reuse stored results), print the agreement metrics and the "
+            "gate verdicts, export CSV files and write the PDF report. Exit 0 when every "
+            "[[validate.gate]] of the scenario holds, 1 when one fails."
+        ),
+    )
+    p.add_argument("scenario", help="preset name (e.g. paper-fig6) or scenario TOML file")
+    p.add_argument("--backend", choices=("exudyn", "pybullet"), help="lumped-model engine")
+    p.add_argument("--modes", type=int, help="Galerkin trial functions per rope")
+    p.add_argument("--report", type=Path, help="PDF report path (default OUT/NAME.pdf)")
+    p.add_argument(
+        "--out", type=Path, help="folder for CSV exports and the report (default reports/NAME)"
+    )
+    p.add_argument("--galerkin", type=Path, help="reuse this Galerkin result (.csv/.tsv/.npz)")
+    p.add_argument("--lumped", type=Path, help="reuse this lumped result (.csv/.tsv/.npz)")
+    p.add_argument(
+        "--convergence",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="run the convergence study (default: [validate] convergence, true)",
+    )
+    p.add_argument(
+        "--perturb",
+        action="append",
+        default=[],
+        metavar="MODEL:KEY=VALUE",
+        help=(
+            "change a scenario value for one model only, e.g. "
+            "'lumped:rope.axial_stiffness=[5.4e8, 5.4e8]' (TOML value); the check must then "
+            "fail. Repeatable."
+        ),
+    )
+    p.add_argument("--no-report", action="store_true", help="skip the PDF and PNG files")
+    p.set_defaults(func=validate_command)
+
+    s = subparsers.add_parser(
+        "suite",
+        help="run a list of validation cases (ci or full tier)",
+        description=(
+            "Run every case of a suite file and print one line per case. Exit 0 when every "
+            "case gives its expected verdict (negative controls must fail), else 1."
+        ),
+    )
+    s.add_argument("--tier", choices=("ci", "full"), default="ci", help="shipped suite to run")
+    s.add_argument("--file", type=Path, help="run this suite file instead of a tier")
+    s.add_argument("--out", type=Path, default=Path("reports"), help="folder for all reports")
+    s.add_argument("--no-report", action="store_true", help="skip PDFs (CSV files still written)")
+    s.set_defaults(func=suite_command)
+
+
+def _print(lines) -> None:
+    print("\n".join(lines), flush=True)
+
+
+def validate_command(args) -> int:
+    """Handler of ``hoist validate``."""
+    from validate.gate import gate_lines, metric_lines, require_gates
+    from validate.runner import compared_scenario, validate_scenario, write_results
+
+    original = load_scenario(args.scenario)
+    scenario = compared_scenario(original, modes=args.modes, backend=args.backend)
+    require_gates(scenario)
+    histories = {
+        model: TimeHistory.load(path)
+        for model, path in (("galerkin", args.galerkin), ("lumped", args.lumped))
+        if path is not None
+    }
+    started = time.perf_counter()
+    try:
+        v = validate_scenario(
+            scenario,
+            histories=histories,
+            perturb=args.perturb,
+            convergence=args.convergence,
+            as_specified=original.galerkin,
+        )
+    except SimulationError as exc:
+        print(f"FAIL: a model run failed: {exc}", file=sys.stderr)
+        return 1
+    out = args.out or Path("reports") / scenario.name
+    _print(metric_lines(v.comparison) + [""] + gate_lines(v.gates))
+    if v.convergence is not None:
+        _print(["", "convergence against the finest lumped run:"])
+        for r in v.convergence.rows:
+            _print(
+                [
+                    f"  {r.label:<28} rel_l2 u1 {r.rel_l2['u1']:.4g}  u2 {r.rel_l2['u2']:.4g}"
+                    f"  ({r.wall_time_s:.1f} s)"
+                ]
+            )
+        _print([f"  {line}" for line in v.convergence.violations()] or ["  converging"])
+    written = write_results(v, out)
+    report = args.report or out / f"{scenario.name}.pdf"
+    if not args.no_report:
+        from validate.report import write_report
+
+        written += write_report(v, report)
+    walls = ", ".join(
+        f"{m} {float(h.meta.get('wall_time_s', float('nan'))):.1f} s"
+        for m, h in v.histories.items()
+    )
+    _print(
+        [
+            "",
+            f"run times: {walls}; total {time.perf_counter() - started:.1f} s",
+            f"wrote {len(written)} files: CSV exports in {out}"
+            + ("" if args.no_report else f", report {report} (PNG pages beside it)"),
+        ]
+    )
+    if v.partial:
+        print("FAIL: a result is partial (the run stopped early)", file=sys.stderr)
+        return 1
+    print("PASS" if v.passed else "FAIL", flush=True)
+    return 0 if v.passed else 1
+
+
+def suite_command(args) -> int:
+    """Handler of ``hoist suite``."""
+    from validate.suite import load_suite, run_case, suite_path
+
+    suite = load_suite(args.file or suite_path(args.tier))
+    print(f"suite {suite.path} ({len(suite.cases)} cases): {suite.description}", flush=True)
+    outcomes = []
+    started = time.perf_counter()
+    for case in suite.cases:
+        outcome = run_case(case, args.out, report=not args.no_report)
+        outcomes.append(outcome)
+        verdict = "PASS" if outcome.passed else "FAIL"
+        mark = "ok" if outcome.as_expected else "UNEXPECTED"
+        print(
+            f"{case.name:<28} {verdict} (expected {case.expect}) {mark:<10} "
+            f"{outcome.wall_time_s:7.1f} s  {outcome.summary}",
+            flush=True,
+        )
+    bad = [o.case.name for o in outcomes if not o.as_expected]
+    print(
+        f"{len(outcomes) - len(bad)} of {len(outcomes)} cases as expected in "
+        f"{time.perf_counter() - started:.1f} s"
+        + (f"; unexpected: {', '.join(bad)}" if bad else ""),
+        flush=True,
+    )
+    return 1 if bad else 0
