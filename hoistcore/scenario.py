@@ -374,8 +374,11 @@ class ValidateSettings:
     convergence_paper_modes, convergence_enriched_modes : tuple of int
         Galerkin trial functions per rope of the study, paper and enriched basis.
     convergence_segment_lengths : tuple of float
-        Coarser lumped segment lengths of the study, m (empty: 4 and 2 times the
-        compared one).
+        Coarser lumped segment lengths of the study, m (none when empty; each must fit
+        the initial rope length).
+    convergence_time_steps : tuple of float
+        Coarser lumped time steps of the study, s (none when empty; each must divide
+        ``output.dt``).
     convergence_slack : float
         How much a refinement may worsen the relative L2 error of u1 and u2 (absolute,
         dimensionless) before the study counts as not converging; models already at
@@ -396,6 +399,7 @@ class ValidateSettings:
     convergence_paper_modes: tuple[int, ...] = (5, 10, 20, 40)
     convergence_enriched_modes: tuple[int, ...] = (5, 10)
     convergence_segment_lengths: tuple[float, ...] = ()
+    convergence_time_steps: tuple[float, ...] = ()
     convergence_slack: float = 0.005
 
     def __post_init__(self):
@@ -419,8 +423,9 @@ class ValidateSettings:
                     raise ScenarioError(
                         f"validate.{key}", f"must be positive integers (got {value!r})"
                     )
-        for length in self.convergence_segment_lengths:
-            _positive("validate.convergence_segment_lengths", length)
+        for key in ("convergence_segment_lengths", "convergence_time_steps"):
+            for value in getattr(self, key):
+                _positive(f"validate.{key}", value)
 
 
 @dataclass(frozen=True)
@@ -769,6 +774,9 @@ def scenario_from_dict(data: dict[str, Any], base: Path = Path(".")) -> Scenario
         convergence_enriched_modes=counts("convergence_enriched_modes"),
         convergence_segment_lengths=vt.numbers(
             "convergence_segment_lengths", list(defaults.convergence_segment_lengths)
+        ),
+        convergence_time_steps=vt.numbers(
+            "convergence_time_steps", list(defaults.convergence_time_steps)
         ),
         convergence_slack=vt.number("convergence_slack", defaults.convergence_slack),
     )
