@@ -1,0 +1,300 @@
+"""The lumped-mass chain model: its description, its Exudyn run, and its API contract.
+
+Short shafts and few segments keep every Exudyn run to about a second.
+"""
+
+import dataclasses
+import os
+import signal
+import sys
+
+import numpy as np
+import pytest
+from scipy.linalg import eigh
+
+import lumped
+from hoistcore.errors import HoistError, ScenarioError, SimulationError
+from hoistcore.scenario import Excitation, load_scenario
+from lumped.backend import RunRecord
+from lumped.model import build_model
+
+NONE = Excitation(kind="none")
+
+
+def hang(length=20.0, t_end=1.0, **lumped_settings):
+    """A rope pair hanging still from fixed sheaves: no travel, no excitation."""
+    base = load_scenario("paper-fig6")
+    scenario = base.replace(
+        motion=dataclasses.replace(base.motion, initial_length=length, travel=0.0),
+        output=dataclasses.replace(base.output, t_end=t_end),
+        excitation=(NONE, NONE),
+    )
+    return scenario.replace("lumped", **lumped_settings) if lumped_settings else scenario
+
+
+def short_trip(initial_length=1.0, travel=50.0, **lumped_settings):
+    """The paper's start (1 m of rope, Fig. 6 excitations) over a short shaft."""
+    scenario = load_scenario("paper-fig6").replace(
+        "motion", initial_length=initial_length, travel=travel
+    )
+    return scenario.replace("lumped", **lumped_settings) if lumped_settings else scenario
+
+
+def closed_form_stretch(scenario, released):
+    """Static stretch of ``released`` bushings of rope 1 under their own chain, m.
+
+    Bushing j carries half the suspended mass plus segments 1..j, so the stretch is
+    sum_j (M/2 + j m) g dx / EA = (n M/2 + m n (n + 1) / 2) g dx / EA.
+    """
+    dx = scenario.lumped.segment_length
+    m = scenario.rope.density * dx
+    n = released
+    load = n * scenario.suspended_mass / 2 + m * n * (n + 1) / 2
+    return load * scenario.gravity * dx / scenario.rope.axial_stiffness[0]
+
+
+# --- the description (no engine needed) ------------------------------------------------
+
+
+@pytest.mark.parametrize("prestrain", [True, False])
+def test_static_reference_matches_closed_form(prestrain):
+    """The quasi-static rope end of the discrete chain sits the closed-form stretch below
+    the chain's unstretched hang. Wrong bushing tensions (forgetting the lever mass or
+    the segment at the lever end) would move every dynamic displacement by millimetres,
+    the size of the early responses."""
+    scenario = hang(length=20.0, prestrain=prestrain)
+    model = build_model(scenario)
+    chain = model.ropes[0]
+    n = int(chain.released_count(20.0))
+    end = chain.reference_end(20.0, n)
+    anchor = 20.0 - chain.wound_offset[n]
+    unstretched = n * scenario.lumped.segment_length
+    assert end - anchor - unstretched == pytest.approx(closed_form_stretch(scenario, n), rel=1e-12)
+    if prestrain:
+        # pre-strained winding: the quasi-static end follows the pay-out exactly
+        assert end == pytest.approx(20.0, abs=1e-12)
+
+
+def test_release_rule_is_the_sheave_turn():
+    """Segment c leaves the sheave when the pay-out reaches its wound offset P_c (the
+    paper's (c - 1) theta). Off by one, the hanging mass and stiffness lag one segment."""
+    model = build_model(short_trip(prestrain=False))
+    chain = model.ropes[0]
+    np.testing.assert_allclose(chain.wound_offset[:5], [0.0, 1.0, 2.0, 3.0, 4.0])
+    assert chain.released_count(1.0) == 2  # segment 2 reaches the tangent point at t = 0
+    assert chain.released_count(2.5) == 3
+
+
+@pytest.mark.parametrize(
+    ("section", "changes", "key"),
+    [
+        ("lumped", {"segment_length": 2.0}, "lumped.segment_length"),
+        ("lumped", {"time_step": 0.02}, "lumped.time_step"),
+        ("lumped", {"time_step": 0.003}, "lumped.time_step"),
+    ],
+)
+def test_bad_settings_name_the_key(section, changes, key):
+    """A segment longer than the hanging rope (the top bushing would span the sheave),
+    a step longer than the output interval, or one that does not divide it (samples
+    between steps) must be refused before anything runs."""
+    scenario = short_trip().replace(section, **changes)
+    with pytest.raises(ScenarioError) as info:
+        lumped.simulate(scenario)
+    assert info.value.key == key
+
+
+def test_non_positive_step_is_refused():
+    """Checked where the scenario is built, so no solver ever sees it."""
+    with pytest.raises(ScenarioError) as info:
+        short_trip(time_step=0.0)
+    assert info.value.key == "lumped.time_step"
+
+
+def test_pybullet_backend_is_announced():
+    with pytest.raises(HoistError, match="not implemented yet"):
+        lumped.simulate(short_trip(backend="pybullet"))
+
+
+def test_missing_exudyn_tells_how_to_install(monkeypatch):
+    """The core installs without exudyn; the user must get the install command."""
+    monkeypatch.setitem(sys.modules, "exudyn", None)
+    with pytest.raises(HoistError, match=r"pip install 'hoist-xval\[exudyn\]'"):
+        lumped.simulate(short_trip())
+
+
+def test_divergence_raises_with_partial_history(monkeypatch):
+    """A backend that reports divergence must surface as SimulationError naming the
+    time, carrying the samples computed so far."""
+
+    class Diverging:
+        name = "fake"
+
+        def run(self, model, progress=None):
+            record = RunRecord(steps=2)
+            for _ in range(2):
+                record.end_depth.append((1.0, 1.0))
+                record.end_velocity.append((0.0, 0.0))
+                record.end_acceleration.append((0.0, 0.0))
+                record.released.append((1, 1))
+            record.stop_reason, record.message = "diverged", "non-finite by t = 0.010 s"
+            return record
+
+    monkeypatch.setattr(lumped, "get_backend", lambda name: Diverging())
+    with pytest.raises(SimulationError, match="t = 0.010 s") as info:
+        lumped.simulate(short_trip())
+    partial = info.value.partial
+    assert partial.partial and len(partial.t) == 2
+    assert set(partial.channels) >= {"u1", "u2", "uc", "ac", "T1", "T2", "lever_angle"}
+
+
+# --- Exudyn runs ------------------------------------------------------------------------
+
+
+@pytest.mark.exudyn
+@pytest.mark.parametrize("prestrain", [True, False])
+def test_static_hang_stays_put(prestrain):
+    """Started in static equilibrium, a still hang must report zero dynamic displacement
+    and the closed-form end tension (M/2) g. A sign error in the bushings, a wrong
+    freely-falling-frame offset or a wrong initial state would set it oscillating."""
+    pytest.importorskip("exudyn")
+    scenario = hang(prestrain=prestrain)
+    result = lumped.simulate(scenario)
+    for name in ("u1", "u2", "uc"):
+        assert np.abs(result[name]).max() < 1e-9, name
+    weight = scenario.suspended_mass * scenario.gravity / 2
+    for name in ("T1", "T2"):
+        np.testing.assert_allclose(result[name], weight, rtol=1e-9)
+    assert np.abs(result["ac"]).max() < 1e-6
+    assert result.meta["model"] == "lumped" and not result.partial
+
+
+def _bump_excitation(path, t_end, rope):
+    """e(t): a 1 mm raised-cosine step over 10 ms, then held, as a CSV table."""
+    t = np.arange(0.0, t_end + 1e-9, 0.0005)
+    e = 0.001 * np.where(t < 0.01, 0.5 * (1 - np.cos(np.pi * t / 0.01)), 1.0)
+    np.savetxt(path, np.column_stack([t, e]), delimiter=",")
+    return Excitation(kind="table", file=path, index=rope)
+
+
+def _chain_eigenfrequencies(model):
+    """Undamped frequencies (Hz) and mode shapes of the frozen discrete chain, by numpy.
+
+    Coordinates: the two lever ends (each with its segment 1), then the other released
+    segments of rope 1 and rope 2; the anchors are fixed.
+    """
+    ropes = model.ropes
+    counts = [int(r.released_count(model.pay_out[i, 0])) for i, r in enumerate(ropes)]
+    size = sum(counts)
+    mass, stiffness = np.zeros((size, size)), np.zeros((size, size))
+    mass[:2, :2] = model.lever.mass_matrix + np.diag([r.segment_mass for r in ropes])
+    start = 2
+    for i, (rope, n) in enumerate(zip(ropes, counts, strict=True)):
+        index = [i] + list(range(start, start + n - 1))
+        start += n - 1
+        for a in index[1:]:
+            mass[a, a] = rope.segment_mass
+        k = rope.axial_stiffness
+        for a, b in zip(index[:-1], index[1:], strict=True):
+            stiffness[np.ix_([a, b], [a, b])] += k * np.array([[1.0, -1.0], [-1.0, 1.0]])
+        stiffness[index[-1], index[-1]] += k  # top bushing to the fixed anchor
+    values, shapes = eigh(stiffness, mass)
+    return np.sqrt(values) / (2 * np.pi), shapes
+
+
+def _peak_frequency(t, x, guess):
+    """Frequency of the spectral peak within 25 % of ``guess``, Hz (Hann, zero-padded)."""
+    x = (x - x.mean()) * np.hanning(len(x))
+    n = 64 * len(x)
+    spectrum = np.abs(np.fft.rfft(x, n))
+    f = np.fft.rfftfreq(n, t[1] - t[0])
+    band = (f > 0.75 * guess) & (f < 1.25 * guess)
+    return f[band][np.argmax(spectrum[band])]
+
+
+@pytest.mark.exudyn
+def test_free_vibration_frequencies_match_eigen_solution(tmp_path):
+    """Frozen 20 m ropes, undamped, kicked by a 1 mm pay-out step on rope 1: the in-phase
+    (conveyance) mode, near 4.3 Hz, and the differential (lever-rocking) mode, near
+    78 Hz, measured from the run's spectrum must match the numpy eigen-solution of the
+    same chain. A wrong mass at the lever ends, a wrong bushing stiffness or a wrong
+    lever inertia moves them; the generalized-alpha period error at h = 0.2 ms is
+    below 1e-3 for both."""
+    pytest.importorskip("exudyn")
+    t_end = 8.0
+    scenario = hang(length=20.0, t_end=t_end, time_step=0.0002)
+    scenario = scenario.replace("rope", damping=0.0).replace("output", dt=0.001)
+    kick = _bump_excitation(tmp_path / "bump.csv", t_end, 0)
+    scenario = scenario.replace(excitation=(kick, NONE))
+    result = lumped.simulate(scenario)
+    freqs, shapes = _chain_eigenfrequencies(build_model(scenario))
+    in_phase = next(f for f, s in zip(freqs, shapes.T, strict=True) if s[0] * s[1] > 0)
+    differential = next(f for f, s in zip(freqs, shapes.T, strict=True) if s[0] * s[1] < 0)
+    late = result.t > 0.05
+    t = result.t[late]
+    measured_in = _peak_frequency(t, (result["u1"] + result["u2"])[late], in_phase)
+    measured_diff = _peak_frequency(t, (result["u1"] - result["u2"])[late], differential)
+    assert measured_in == pytest.approx(in_phase, rel=2e-3)
+    assert measured_diff == pytest.approx(differential, rel=2e-3)
+
+
+@pytest.mark.exudyn
+def test_releases_follow_the_schedule():
+    """With one sample per step, the released count must equal the schedule's count at
+    every sample and each release must happen at the step the schedule names. Late or
+    early releases change the hanging mass and stiffness and add tension steps."""
+    pytest.importorskip("exudyn")
+    scenario = short_trip(initial_length=10.0, travel=20.0, time_step=0.002)
+    scenario = scenario.replace("output", dt=0.002)
+    result = lumped.simulate(scenario)
+    model = build_model(scenario)
+    for i, name in enumerate(("released1", "released2")):
+        chain = model.ropes[i]
+        reached = np.maximum.accumulate(model.pay_out[i])
+        expected = chain.released_count(reached)
+        np.testing.assert_array_equal(result[name], expected)
+        schedule = chain.release_times(model.step_times, model.pay_out[i])
+        first = expected[0]
+        for c in range(first, int(expected[-1])):
+            seen = result.t[np.argmax(result[name] > c)]
+            assert seen == pytest.approx(schedule[c], abs=1e-12), f"segment {c + 1}"
+
+
+@pytest.mark.exudyn
+def test_short_trip_agrees_with_galerkin():
+    """50 m of travel from the paper's 1 m start with the Fig. 6 excitations, against the
+    converged Galerkin model with the damping the bushings represent (enriched basis,
+    Kelvin-Voigt on the material strain rate). Measured: 2.0 % relative L2, correlation
+    0.99986. Tolerance 5 % and 0.999: the rope is short here (1 to 51 m), so the chain's
+    discretization errors are at their largest (the top bushing spans on average dx / 2
+    of extra rope, the hanging mass is quantized to whole segments: errors of order
+    dx / l), against 0.5 % over the full 1501 m run. A wrong sign of the pay-out drive,
+    of the damping or of the reference gives errors of order 100 %."""
+    pytest.importorskip("exudyn")
+    galerkin = pytest.importorskip("galerkin")
+    scenario = short_trip(time_step=0.002)
+    lump = lumped.simulate(scenario)
+    reference = galerkin.simulate(
+        scenario.replace("galerkin", basis="enriched", damping_model="material")
+    )
+    for name in ("u1", "u2"):
+        a, b = lump[name], reference[name]
+        rel_l2 = np.linalg.norm(a - b) / np.linalg.norm(b)
+        assert rel_l2 < 0.05, f"{name}: relative L2 {rel_l2:.3f}"
+        assert np.corrcoef(a, b)[0, 1] > 0.999, name
+
+
+@pytest.mark.exudyn
+def test_ctrl_c_returns_partial_history():
+    """Ctrl-C must stop between steps and hand back the samples so far, not a traceback
+    (a KeyboardInterrupt inside Exudyn's C++ loop would lose them)."""
+    pytest.importorskip("exudyn")
+    scenario = short_trip(time_step=0.002)
+
+    def interrupt(t):
+        if t > 2.0:
+            os.kill(os.getpid(), signal.SIGINT)
+
+    result = lumped.simulate(scenario, progress=interrupt)
+    assert result.partial and result.meta["stop_reason"] == "interrupted"
+    assert 2.0 < result.t[-1] < 4.0
+    assert len(result["u1"]) == len(result.t)
