@@ -32,7 +32,9 @@ def get_backend(name: str) -> LumpedBackend:
     raise HoistError(f"unknown lumped backend {name!r} (choose 'exudyn' or 'pybullet')")
 
 
-def simulate(scenario: Scenario, progress: Progress | None = None) -> TimeHistory:
+def simulate(
+    scenario: Scenario, progress: Progress | None = None, *, backend: LumpedBackend | None = None
+) -> TimeHistory:
     """Run the lumped-mass model of ``scenario`` with the backend ``scenario.lumped.backend``.
 
     Parameters
@@ -41,6 +43,9 @@ def simulate(scenario: Scenario, progress: Progress | None = None) -> TimeHistor
         The run; ``scenario.lumped`` holds segment length, time step, backend, pre-strain.
     progress : callable, optional
         Called now and then with the simulated time reached, s.
+    backend : LumpedBackend, optional
+        An engine instance to use instead of ``scenario.lumped.backend`` (for engine
+        options such as threads, as in the benchmark).
 
     Returns
     -------
@@ -61,7 +66,8 @@ def simulate(scenario: Scenario, progress: Progress | None = None) -> TimeHistor
         If the backend is not available.
     """
     model = build_model(scenario)
-    backend = get_backend(scenario.lumped.backend)
+    if backend is None:
+        backend = get_backend(scenario.lumped.backend)
     start = time.perf_counter()
     record = backend.run(model, progress)
     wall = time.perf_counter() - start

@@ -97,12 +97,15 @@ class ExudynBackend:
     threads : int
         Exudyn worker threads (1 is fastest here: the per-step work is too small to
         split).
+    show_timers : bool
+        Print Exudyn's solver statistics and CPU-time breakdown after the run.
     """
 
     name = "exudyn"
 
-    def __init__(self, threads: int = 1):
+    def __init__(self, threads: int = 1, show_timers: bool = False):
         self.threads = threads
+        self.show_timers = show_timers
 
     def run(self, model: ChainModel, progress: Progress | None = None) -> RunRecord:
         exu = import_exudyn()
@@ -207,6 +210,8 @@ class ExudynBackend:
         ti.generalizedAlpha.computeInitialAccelerations = True
         settings.linearSolver.solverType = exu.LinearSolverType.EigenSparse
         settings.parallel.numberOfThreads = self.threads
+        settings.show.statistics = self.show_timers
+        settings.show.computationTime = self.show_timers
         return settings
 
 

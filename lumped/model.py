@@ -190,11 +190,18 @@ def _check_settings(scenario: Scenario) -> None:
     settings = scenario.lumped
     dx, h, dt = settings.segment_length, settings.time_step, scenario.output.dt
     shortest = scenario.motion.initial_length
-    if dx > shortest * (1.0 + 1e-9):
+    segments = shortest / dx
+    if segments < 1.0 - 1e-9 or abs(segments - round(segments)) > 1e-6 * segments:
         raise ScenarioError(
             "lumped.segment_length",
-            f"{dx:g} m is longer than the initial rope length {shortest:g} m; the hanging "
-            "rope must hold at least one whole segment",
+            f"{dx:g} m must divide the initial rope length {shortest:g} m a whole number of "
+            "times, so the rope hanging at t = 0 is made of whole segments",
+        )
+    if scenario.motion.travel < 0.0:
+        raise ScenarioError(
+            "motion.travel",
+            "the lumped model's sheave only releases segments (pays rope out); hoisting "
+            "up (negative travel) would need them wound back on",
         )
     if h > dt * (1.0 + _GRID_TOLERANCE):
         raise ScenarioError(
@@ -208,6 +215,22 @@ def _check_settings(scenario: Scenario) -> None:
             f"{h:g} s must divide the output interval output.dt = {dt:g} s a whole number "
             "of times, so every output sample falls on a step",
         )
+
+
+def _check_pay_in(pay_out: np.ndarray, dx: float) -> None:
+    """Refuse excitations that pull a released segment back over the sheave.
+
+    Released segments are never wound back on; a pay-in (v_i < 0) shorter than a
+    segment only lifts the top one slightly above the tangent point.
+    """
+    for i, length in enumerate(pay_out):
+        pay_in = float(np.max(np.maximum.accumulate(length) - length))
+        if pay_in > 0.5 * dx:
+            raise ScenarioError(
+                f"excitation[{i}]",
+                f"rope {i + 1} is hauled back in by {pay_in:.3g} m, more than half a "
+                f"segment ({dx:g} m); the lumped model cannot wind segments back on",
+            )
 
 
 def build_model(scenario: Scenario) -> ChainModel:
@@ -228,6 +251,7 @@ def build_model(scenario: Scenario) -> ChainModel:
     kin = [scenario.rope_kinematics(i, step_times) for i in range(2)]
     pay_out = np.array([k.position for k in kin])
     rate = np.array([k.velocity for k in kin])
+    _check_pay_in(pay_out, dx)
     g = scenario.gravity
     mass = scenario.rope.density * dx
     half_load = 0.5 * scenario.suspended_mass

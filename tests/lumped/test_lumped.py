@@ -89,14 +89,17 @@ def test_release_rule_is_the_sheave_turn():
     ("section", "changes", "key"),
     [
         ("lumped", {"segment_length": 2.0}, "lumped.segment_length"),
+        ("lumped", {"segment_length": 0.3}, "lumped.segment_length"),
+        ("motion", {"travel": -0.5}, "motion.travel"),
         ("lumped", {"time_step": 0.02}, "lumped.time_step"),
         ("lumped", {"time_step": 0.003}, "lumped.time_step"),
     ],
 )
 def test_bad_settings_name_the_key(section, changes, key):
-    """A segment longer than the hanging rope (the top bushing would span the sheave),
-    a step longer than the output interval, or one that does not divide it (samples
-    between steps) must be refused before anything runs."""
+    """A segment longer than the hanging rope or not dividing it (the t = 0 rope would
+    not be whole segments: wrong mass and compliance), hoisting up (segments would have
+    to be wound back on), a step longer than the output interval, or one that does not
+    divide it (samples between steps) must be refused before anything runs."""
     scenario = short_trip().replace(section, **changes)
     with pytest.raises(ScenarioError) as info:
         lumped.simulate(scenario)

@@ -1,0 +1,132 @@
+"""Speed and accuracy of the lumped model (Exudyn backend) on a full paper scenario.
+
+Usage::
+
+    python benchmarks/bench_lumped.py                      # timing, 3 runs, defaults
+    python benchmarks/bench_lumped.py --repeats 1 --timers # Exudyn's CPU-time breakdown
+    python benchmarks/bench_lumped.py --time-steps 0.0005,0.001,0.002,0.005,0.01
+    python benchmarks/bench_lumped.py --variant prestrain=false --variant segment_length=0.5
+
+Every run is compared with the converged Galerkin solution (enriched basis, material
+damping, 1 ms step) by relative L2 (||a - b|| / ||b||, b the Galerkin result) and
+correlation of u1, u2 and the dynamic part of ac (minus the rigid-body (a1 + a2) / 2,
+3 Hz zero-phase low-pass, t > 1 s, as the validation does), and with the run at the
+finest time step. Results are written as NPZ files to ``--out`` if given.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+from pathlib import Path
+
+import numpy as np
+from scipy.signal import butter, filtfilt
+
+import lumped
+from hoistcore.scenario import load_scenario
+from lumped.exudyn_backend import ExudynBackend
+
+#: low-pass cut-off for the dynamic acceleration, Hz (release ripple is v / dx = 10 Hz)
+LOWPASS_HZ = 3.0
+
+
+def dynamic_acceleration(scenario, history):
+    """ac minus the rigid-body part, low-passed, on t > 1 s."""
+    t = history.t
+    rigid = sum(scenario.rope_kinematics(i, t).acceleration for i in range(2)) / 2
+    b, a = butter(4, LOWPASS_HZ / (0.5 / (t[1] - t[0])))
+    return filtfilt(b, a, history["ac"] - rigid)[t > 1.0]
+
+
+def agreement(scenario, run, reference) -> dict[str, tuple[float, float]]:
+    """(relative L2, correlation) of u1, u2 and dynamic ac of ``run`` against ``reference``."""
+    out = {}
+    for name in ("u1", "u2", "ac"):
+        if name == "ac":
+            a, b = dynamic_acceleration(scenario, run), dynamic_acceleration(scenario, reference)
+        else:
+            a, b = run[name], reference[name]
+        out[name] = (np.linalg.norm(a - b) / np.linalg.norm(b), np.corrcoef(a, b)[0, 1])
+    return out
+
+
+def describe(label, values) -> str:
+    return f"{label}: " + "  ".join(
+        f"{k} {100 * rl2:.3f} % / {cor:.6f}" for k, (rl2, cor) in values.items()
+    )
+
+
+def parse_variant(text: str) -> dict:
+    key, _, value = text.partition("=")
+    if value.lower() in ("true", "false"):
+        return {key: value.lower() == "true"}
+    return {key: float(value)}
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenario", default="paper-fig6")
+    parser.add_argument("--repeats", type=int, default=3, help="timed runs per setting")
+    parser.add_argument("--time-steps", default="", help="comma-separated h values, s")
+    parser.add_argument("--variant", action="append", default=[], help="lumped key=value")
+    parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--timers", action="store_true", help="Exudyn CPU-time breakdown")
+    parser.add_argument("--out", type=Path, default=None, help="folder for NPZ results")
+    args = parser.parse_args(argv)
+
+    base = load_scenario(args.scenario)
+    galerkin_reference = None
+    try:
+        import galerkin
+
+        galerkin_reference = galerkin.simulate(
+            base.replace("galerkin", basis="enriched", damping_model="material", time_step=0.001)
+        )
+    except ImportError:
+        print("galerkin not available: no comparison with it")
+
+    settings = [{}]
+    if args.time_steps:
+        settings = [{"time_step": float(h)} for h in args.time_steps.split(",")]
+    settings += [parse_variant(v) for v in args.variant]
+    backend = ExudynBackend(threads=args.threads, show_timers=args.timers)
+
+    results = []
+    for changes in settings:
+        scenario = base.replace("lumped", **changes)
+        walls, history = [], None
+        for _ in range(args.repeats):
+            history = lumped.simulate(scenario, backend=backend)
+            walls.append(history.meta["wall_time_s"])
+        wall = statistics.median(walls)
+        steps = history.meta["steps"]
+        label = ", ".join(f"{k}={v}" for k, v in changes.items()) or "defaults"
+        lumped_settings = scenario.lumped
+        print(
+            f"[{label}] h = {lumped_settings.time_step:g} s, dx = "
+            f"{lumped_settings.segment_length:g} m, prestrain = {lumped_settings.prestrain}: "
+            f"wall {wall:.1f} s (median of {len(walls)}: "
+            f"{', '.join(f'{w:.1f}' for w in walls)}), {steps / wall:.0f} steps/s"
+        )
+        if galerkin_reference is not None:
+            print("   " + describe("vs Galerkin", agreement(scenario, history, galerkin_reference)))
+        results.append((label, scenario, history))
+        if args.out is not None:
+            args.out.mkdir(parents=True, exist_ok=True)
+            history.save(args.out / f"lumped_{label.replace('=', '_').replace(', ', '_')}.npz")
+
+    if args.time_steps:
+        step_runs = results[: len(settings) - len(args.variant)]
+        _, _, finest = min(step_runs, key=lambda r: r[1].lumped.time_step)
+        print(f"step convergence against h = {finest.meta['time_step']:g} s:")
+        for label, scenario, history in step_runs:
+            if history is finest:
+                continue
+            raw = np.linalg.norm(history["ac"] - finest["ac"]) / np.linalg.norm(finest["ac"])
+            line = describe(label, agreement(scenario, history, finest))
+            print(f"   {line}  raw ac {100 * raw:.2f} %")
+
+
+if __name__ == "__main__":
+    main()
