@@ -299,11 +299,25 @@ def convergence_page(plt, v: Validation):
                 markerfacecolor="none" if ch == "u2" else "black",
                 label=f"{family} {ch}",
             )
+    modes = sorted({r.level for r in study.rows if not r.family.startswith("lumped")})
+    ratios = sorted(
+        {
+            r.level / study.finest_levels[r.family]
+            for r in study.rows
+            if r.family.startswith("lumped")
+        }
+    )
+    axes["galerkin"].set_xticks(modes)
+    axes["lumped"].set_xticks(ratios)
     axes["galerkin"].set_xlabel("Galerkin trial functions per rope n")
     axes["galerkin"].set_ylabel("relative L2 error against the finest lumped run")
     axes["lumped"].set_xlabel("lumped dx or h / finest value")
     axes["lumped"].invert_xaxis()  # finer to the right, as on the Galerkin axis
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+
     for ax in axes.values():
+        ax.xaxis.set_major_formatter(ScalarFormatter())
+        ax.xaxis.set_minor_formatter(NullFormatter())
         ax.grid(alpha=0.3, which="both")
         if ax.has_data():
             ax.legend(fontsize=7)

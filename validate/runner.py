@@ -361,15 +361,15 @@ def resonance_passages(scenario: Scenario, t: np.ndarray | None = None) -> list[
     return sorted(found, key=lambda p: p.time)
 
 
-def zoom_windows(
-    scenario: Scenario, before: float = 10.0, after: float = 25.0
-) -> list[tuple[float, float]]:
+def zoom_windows(scenario: Scenario) -> list[tuple[float, float]]:
     """Time windows around the resonance passages, s; the response peaks after the crossing.
 
-    Crossings of both ropes closer than ``before + after`` merge into one window. A run
-    without passages gets one window around the largest reference response instead
-    (chosen by the caller); here it returns an empty list.
+    A window starts 10 s before a crossing and ends 25 s after it (the sweep lag of the
+    paper case), scaled down for runs shorter than 160 s. Crossings of both ropes that
+    close merge into one window; a run without passages gets none.
     """
+    scale = min(1.0, scenario.t_end / 160.0)
+    before, after = 10.0 * scale, 25.0 * scale
     windows: list[list[float]] = []
     for p in resonance_passages(scenario):
         lo, hi = max(p.time - before, 0.0), min(p.time + after, scenario.t_end)
