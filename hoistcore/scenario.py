@@ -257,17 +257,19 @@ class LumpedSettings:
     Parameters
     ----------
     segment_length : float
-        Length dx of one rigid segment, m.
+        Length dx of one rigid segment, m; must divide ``motion.initial_length``.
     time_step : float
-        Integrator step, s.
+        Integrator step, s; must divide ``output.dt``. 2 ms changes u1, u2 of the full
+        paper run by 5e-5 (relative L2) against 1 ms at half the cost.
     backend : str
         Multibody engine: "exudyn" or "pybullet".
     prestrain : bool
-        Pre-strain wound segments to the tension they carry when released.
+        Pre-strain wound segments to the tension they carry when released, so a release
+        changes no force (false: released unstrained, the ADAMS-style jolt).
     """
 
     segment_length: float = 1.0
-    time_step: float = 0.001
+    time_step: float = 0.002
     backend: str = "exudyn"
     prestrain: bool = True
 
