@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
-from hoistcore.errors import HoistError, ScenarioError
+from hoistcore.errors import HoistError, ScenarioError, SimulationError
 from hoistcore.scenario import load_scenario
 
 TIERS = ("ci", "full")
@@ -112,8 +112,10 @@ def load_suite(path: Path) -> Suite:
     names = [c.name for c in cases]
     if len(set(names)) != len(names):
         raise ScenarioError("suite.case", "case names must be unique (they name folders)")
-    for case in cases:  # fail on a bad scenario before hours of runs, not after
-        load_scenario(case.scenario)
+    from validate.runner import perturbed
+
+    for case in cases:  # fail on a bad scenario or perturbation before the runs, not after
+        perturbed(load_scenario(case.scenario), list(case.perturb))
     return Suite(path, str(data.get("description", "")), tuple(cases))
 
 
@@ -157,8 +159,8 @@ def run_case(case: Case, out: Path, report: bool = True) -> CaseOutcome:
             convergence=case.convergence,
             as_specified=original.galerkin,
         )
-    except HoistError as exc:  # a solver that diverges is a failed check, not a crash
-        return CaseOutcome(case, False, time.perf_counter() - start, f"error: {exc}")
+    except SimulationError as exc:  # a diverging solver is a failed check, not bad input
+        return CaseOutcome(case, False, time.perf_counter() - start, f"run failed: {exc}")
     write_results(v, folder)
     if report:
         from validate.report import write_report

@@ -116,11 +116,20 @@ def test_shipped_suites_load():
     assert any(c.expect == "fail" for c in load_suite(suite_path("ci")).cases)
 
 
-def test_suite_rejects_unknown_keys(tmp_path):
-    """A misspelt case key is an input error naming it."""
+def test_suite_rejects_bad_cases(tmp_path):
+    """A misspelt key or perturbation is an input error at load time.
+
+    Fails if a broken negative control could run and "fail as expected" for the wrong reason.
+    """
     path = tmp_path / "s.toml"
     path.write_text('[[case]]\nname = "a"\nscenario = "paper-fig6"\nexpected = "fail"\n')
     with pytest.raises(ScenarioError, match="expected"):
+        load_suite(path)
+    path.write_text(
+        '[[case]]\nname = "a"\nscenario = "paper-fig6"\nexpect = "fail"\n'
+        'perturb = ["lumped:rope.axial_stifness=[5e8, 5e8]"]\n'
+    )
+    with pytest.raises(ScenarioError, match="axial_stifness"):
         load_suite(path)
 
 
