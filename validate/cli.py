@@ -55,6 +55,9 @@ def register(subparsers) -> None:
             "fail. Repeatable."
         ),
     )
+    p.add_argument(
+        "--format", choices=("csv", "tsv"), default="csv", help="format of the exported tables"
+    )
     p.add_argument("--no-report", action="store_true", help="skip the PDF and PNG files")
     p.set_defaults(func=validate_command)
 
@@ -114,7 +117,7 @@ def validate_command(args) -> int:
                 ]
             )
         _print([f"  {line}" for line in v.convergence.violations()] or ["  converging"])
-    written = write_results(v, out)
+    written = write_results(v, out, f".{args.format}")
     report = args.report or out / f"{scenario.name}.pdf"
     if not args.no_report:
         from validate.report import write_report

@@ -469,19 +469,20 @@ def validate_scenario(
     return Validation(scenario, results, comparison, gates, study, perturb)
 
 
-def write_results(validation: Validation, out_dir: Path) -> list[Path]:
-    """Export both time histories and the metric table as CSV for ADAMS and MATLAB users.
+def write_results(validation: Validation, out_dir: Path, suffix: str = ".csv") -> list[Path]:
+    """Export both time histories and the metric table for ADAMS and MATLAB users.
 
-    Writes ``galerkin.csv``, ``lumped.csv`` (with ``.json`` metadata beside them),
-    ``metrics.csv`` and ``scenario.toml`` (the compared scenario) into ``out_dir``.
+    Writes ``galerkin<suffix>``, ``lumped<suffix>`` (with ``.json`` metadata beside
+    them), ``metrics<suffix>`` and ``scenario.toml`` (the compared scenario) into
+    ``out_dir``; ``suffix`` is ".csv" or ".tsv" (tab-separated, for ADAMS spline import).
     """
     from validate.gate import write_metric_table
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    paths = [h.save(out_dir / f"{m}.csv") for m, h in validation.histories.items()]
+    paths = [h.save(out_dir / f"{m}{suffix}") for m, h in validation.histories.items()]
     paths.append(
-        write_metric_table(validation.comparison, validation.gates, out_dir / "metrics.csv")
+        write_metric_table(validation.comparison, validation.gates, out_dir / f"metrics{suffix}")
     )
     scenario_file = out_dir / "scenario.toml"
     scenario_file.write_text(validation.scenario.to_toml())

@@ -75,6 +75,32 @@ def test_validate_fails_on_disagreement(files, capsys):
     assert code == 1 and "FAIL" in out and "1 FAILED" in out
 
 
+def test_validate_exports_tsv(files):
+    """--format tsv writes tab-separated tables that TimeHistory reads back unchanged."""
+    from hoistcore.results import TimeHistory
+
+    run(
+        [
+            "validate",
+            str(files / "case.toml"),
+            "--galerkin",
+            str(files / "g.csv"),
+            "--lumped",
+            str(files / "l.csv"),
+            "--no-convergence",
+            "--no-report",
+            "--format",
+            "tsv",
+            "--out",
+            str(files / "tsv"),
+        ]
+    )
+    back = TimeHistory.load(files / "tsv" / "lumped.tsv")
+    original = TimeHistory.load(files / "l.csv")
+    assert back.t.size == original.t.size and abs(back["u1"] - original["u1"]).max() < 1e-9
+    assert "\t" in (files / "tsv" / "metrics.tsv").read_text().splitlines()[0]
+
+
 def test_validate_bad_input_raises(files):
     """Bad input raises HoistError (the main CLI turns it into exit code 2)."""
     with pytest.raises(HoistError, match="not found"):
