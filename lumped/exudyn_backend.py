@@ -125,6 +125,8 @@ class ExudynBackend:
                 ok = False
                 record.stop_reason = "diverged"
                 record.message = f"Exudyn stopped near t = {step.time:.3f} s: {exc}"
+            if step.error is not None:
+                raise step.error
             step.finish(ok)
         return record
 
@@ -227,6 +229,7 @@ class _StepControl:
         self.record, self.progress, self.interrupt = record, progress, interrupt
         self.h = model.time_step
         self.time = 0.0
+        self.error: Exception | None = None
         self.next_progress = 0.0
         self.ends = [rope.coordinate[0] for rope in ropes]
         self.fall = 0.5 * model.gravity * model.step_times**2
@@ -250,6 +253,10 @@ class _StepControl:
                 self.next_progress = t + PROGRESS_INTERVAL
         except KeyboardInterrupt:
             self.interrupt["set"] = True
+        except Exception as exc:
+            # Exudyn would wrap it in a generic solver failure; stop and re-raise it as is
+            self.error = exc
+            return False
         if self.interrupt["set"]:
             self.record.stop_reason = "interrupted"
             self.record.message = f"interrupted at t = {self.time:.3f} s"
