@@ -265,7 +265,7 @@ def metrics_page(plt, v: Validation):
             + ("refinement improves agreement" if v.convergence.converges else "NOT CONVERGING")
         )
     lines.append(f"overall verdict: {'PASS' if v.passed else 'FAIL'}")
-    return _text_page(plt, "Agreement metrics", lines, size=7.5)
+    return _text_page(plt, "Agreement metrics", lines, size=8.5)
 
 
 def convergence_page(plt, v: Validation):
