@@ -144,7 +144,7 @@ def validate_command(args) -> int:
 
 def suite_command(args) -> int:
     """Handler of ``hoist suite``."""
-    from validate.suite import load_suite, run_case, suite_path
+    from validate.suite import load_suite, run_case, suite_path, write_summary
 
     suite = load_suite(args.file or suite_path(args.tier))
     print(f"suite {suite.path} ({len(suite.cases)} cases): {suite.description}", flush=True)
@@ -160,6 +160,8 @@ def suite_command(args) -> int:
             f"{outcome.wall_time_s:7.1f} s  {outcome.summary}",
             flush=True,
         )
+    summary = write_summary(outcomes, args.out / f"suite-{suite.path.stem}.csv")
+    print(f"summary: {summary}", flush=True)
     bad = [o.case.name for o in outcomes if not o.as_expected]
     print(
         f"{len(outcomes) - len(bad)} of {len(outcomes)} cases as expected in "

@@ -144,6 +144,30 @@ class CaseOutcome:
         return self.passed == (self.case.expect == "pass")
 
 
+def write_summary(outcomes: list[CaseOutcome], path: Path) -> Path:
+    """One CSV row per case: name, expected and actual verdict, wall time (s), headline."""
+    import csv
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(["case", "expect", "verdict", "as_expected", "wall_time_s", "summary"])
+        for o in outcomes:
+            verdict = "pass" if o.passed else "fail"
+            writer.writerow(
+                [
+                    o.case.name,
+                    o.case.expect,
+                    verdict,
+                    int(o.as_expected),
+                    f"{o.wall_time_s:.1f}",
+                    o.summary,
+                ]
+            )
+    return path
+
+
 def run_case(case: Case, out: Path, report: bool = True) -> CaseOutcome:
     """Validate one case, writing results and (with ``report``) the PDF into ``out/name``."""
     from validate.runner import compared_scenario, validate_scenario, write_results

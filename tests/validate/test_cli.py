@@ -182,3 +182,37 @@ def test_real_models_short_run_and_wrong_stiffness(tmp_path, capsys):
         perturb=["lumped:rope.axial_stiffness=[5.3834e8, 5.3834e8]"],
     )
     assert not bad.passed
+
+
+@pytest.mark.skipif(
+    importlib.util.find_spec("exudyn") is None, reason="needs the exudyn extra (lumped model)"
+)
+def test_suite_command_on_a_short_case(tmp_path, capsys):
+    """A two-case suite (agreeing case, negative control) exits 0 and writes its summary.
+
+    Fails if expected failures are not honoured or the summary CSV is not written.
+    """
+    from hoistcore.scenario import load_scenario
+
+    base = load_scenario(str(suite_path("ci").parent / "ci-short-lowering.toml"))
+    short = base.replace("output", t_end=12.0).replace("validate", convergence=False, window_s=4.0)
+    (tmp_path / "short.toml").write_text(short.to_toml())
+    (tmp_path / "suite.toml").write_text(
+        '[[case]]\nname = "ok"\nscenario = "short.toml"\n\n'
+        '[[case]]\nname = "wrong"\nscenario = "short.toml"\nexpect = "fail"\n'
+        'perturb = ["lumped:rope.axial_stiffness=[7e8, 7e8]"]\n'
+    )
+    code = run(
+        [
+            "suite",
+            "--file",
+            str(tmp_path / "suite.toml"),
+            "--out",
+            str(tmp_path / "r"),
+            "--no-report",
+        ]
+    )
+    out = capsys.readouterr().out
+    assert code == 0, out
+    assert "2 of 2 cases as expected" in out
+    assert (tmp_path / "r" / "suite-suite.csv").read_text().count("\n") == 3
