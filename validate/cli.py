@@ -82,12 +82,11 @@ def _print(lines) -> None:
 
 def validate_command(args) -> int:
     """Handler of ``hoist validate``."""
-    from validate.gate import gate_lines, metric_lines, require_gates
+    from validate.gate import gate_lines, metric_lines
     from validate.runner import compared_scenario, validate_scenario, write_results
 
     original = load_scenario(args.scenario)
     scenario = compared_scenario(original, modes=args.modes, backend=args.backend)
-    require_gates(scenario)
     histories = {
         model: TimeHistory.load(path)
         for model, path in (("galerkin", args.galerkin), ("lumped", args.lumped))
@@ -106,7 +105,8 @@ def validate_command(args) -> int:
         print(f"FAIL: a model run failed: {exc}", file=sys.stderr)
         return 1
     out = args.out or Path("reports") / scenario.name
-    _print(metric_lines(v.comparison) + [""] + gate_lines(v.gates))
+    _print(metric_lines(v.comparison) + ["", f"gates from the {v.gate_source}:"])
+    _print(gate_lines(v.gates))
     if v.convergence is not None:
         _print(["", "convergence against the finest lumped run:"])
         for r in v.convergence.rows:

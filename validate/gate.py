@@ -7,7 +7,9 @@ its own. Every gate yields one line with the actual value, the tolerance and the
 from __future__ import annotations
 
 import csv
+import tomllib
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -15,8 +17,10 @@ import numpy as np
 from hoistcore.errors import HoistError
 from hoistcore.results import CHANNEL_INFO
 from hoistcore.scenario import CHANNELS, METRICS, Gate, Scenario
-from validate.metrics import FILTERED_CHANNELS, SYMMETRIC_METRICS, Comparison
+from validate.metrics import FILTERED_CHANNELS, SYMMETRIC_METRICS, ChannelMetrics, Comparison
 
+#: the gates used when a scenario names none
+DEFAULT_GATES = Path(str(resources.files("validate") / "suites" / "default-gates.toml"))
 #: unit of each metric; "channel" means the unit of the channel compared
 METRIC_UNITS = {
     "rel_l2": "-",
@@ -56,25 +60,47 @@ class GateResult:
         return "PASS" if self.passed else "FAIL"
 
 
-def require_gates(scenario: Scenario) -> None:
-    """Refuse a scenario without tolerances before any model is run.
+def default_gates() -> tuple[Gate, ...]:
+    """The gates of ``validate/suites/default-gates.toml`` (symmetric metrics only).
 
-    Raises
-    ------
-    HoistError
-        If ``scenario`` has no ``[[validate.gate]]`` entry (a check without bounds
-        would always pass, which is worse than no check).
+    Used for a scenario without ``[[validate.gate]]`` entries, so that it is still
+    checked and the bounds still live in a file.
     """
-    if not scenario.validate.gates:
-        raise HoistError(
-            f"scenario '{scenario.name}' has no [[validate.gate]] entries: add tolerances "
-            "(channel, metric, max or min, reason) to its [validate] table"
-        )
+    data = tomllib.loads(DEFAULT_GATES.read_text(encoding="utf-8"))
+    return tuple(Gate(**g, index=i) for i, g in enumerate(data["gate"]))
+
+
+def gates_for(scenario: Scenario) -> tuple[tuple[Gate, ...], str]:
+    """The scenario's own gates, or the defaults; and where they come from."""
+    if scenario.validate.gates:
+        return scenario.validate.gates, "scenario file"
+    return default_gates(), f"defaults ({DEFAULT_GATES.name}: symmetric metrics only)"
 
 
 def check(comparison: Comparison, gates: tuple[Gate, ...]) -> list[GateResult]:
     """Evaluate every gate on ``comparison`` (channels not yet computed raise KeyError)."""
     return [GateResult(g, comparison.value(g.channel, g.metric)) for g in gates]
+
+
+#: (printed label, key of :func:`where`) of the extra rows that locate the extremes
+WHERE = (
+    ("  max_error at", "max_error_time"),
+    ("  peak reference", "peak_reference"),
+    ("  peak time reference", "peak_time_reference"),
+    ("  peak other", "peak_other"),
+    ("  peak time other", "peak_time_other"),
+)
+
+
+def where(cm: ChannelMetrics) -> dict[str, float]:
+    """Where the extremes of one channel are: max-error time and both peaks (value, time)."""
+    return {
+        "max_error_time": cm.max_error_time,
+        "peak_reference": cm.peak_reference[0],
+        "peak_time_reference": cm.peak_reference[1],
+        "peak_other": cm.peak_other[0],
+        "peak_time_other": cm.peak_other[1],
+    }
 
 
 def _unit(metric: str, channel: str) -> str:
@@ -119,9 +145,12 @@ def metric_lines(comparison: Comparison) -> list[str]:
         spec = ".6f" if metric == "correlation" else ".4g"
         values = "".join(f"{comparison.value(c, metric):>{width}{spec}}" for c in channels)
         lines.append(f"{metric + mark:<24}{values}  {METRIC_UNITS[metric]}")
+    for label, key in WHERE:
+        values = "".join(f"{where(comparison.metrics[c])[key]:>{width}.5g}" for c in channels)
+        lines.append(f"{label:<24}{values}  {'s' if 'time' in key else 'channel'}")
     lines.append(
-        "* normalised by the reference model; the other metrics are symmetric. max_error is "
-        "in the channel unit (m, m/s^2, N)."
+        "* normalised by the reference model; the other metrics are symmetric. max_error and "
+        "peaks are in the channel unit (m, m/s^2, N)."
     )
     lines.append(
         f"{', '.join(FILTERED_CHANNELS)}: dynamic part (rigid-body value subtracted), "
@@ -134,8 +163,9 @@ def write_metric_table(comparison: Comparison, results: list[GateResult], path: 
     """Write the metric table as CSV or TSV (by suffix): one row per channel and metric.
 
     Columns: channel, metric, value, unit, symmetric, tolerance, verdict, reason. Rows
-    without a gate leave the last three empty. MATLAB ``readtable`` and spreadsheet tools
-    read it directly.
+    without a gate leave the last three empty; the rows after the metrics of a channel
+    (max_error_time, peak_reference, ...) locate its extremes and have symmetric empty.
+    MATLAB ``readtable`` and spreadsheet tools read it directly.
     """
     path = Path(path)
     suffix = path.suffix.lower()
@@ -163,4 +193,7 @@ def write_metric_table(comparison: Comparison, results: list[GateResult], path: 
                         r.gate.reason if r else "",
                     ]
                 )
+            for key, value in where(cm).items():
+                unit = "s" if "time" in key else CHANNEL_INFO[channel][0]
+                writer.writerow([channel, key, f"{value:.8g}", unit, "", "", "", ""])
     return path

@@ -257,7 +257,7 @@ def metrics_page(plt, v: Validation):
     """The metric table and the gate verdicts."""
     from validate.gate import metric_lines
 
-    lines = metric_lines(v.comparison) + ["", "Gates (tolerances from the scenario file):"]
+    lines = metric_lines(v.comparison) + ["", f"Gates (tolerances from the {v.gate_source}):"]
     lines += gate_lines(v.gates)
     if v.convergence is not None:
         lines.append(

@@ -17,7 +17,7 @@ import numpy as np
 from hoistcore.errors import HoistError, ScenarioError
 from hoistcore.results import TimeHistory
 from hoistcore.scenario import GalerkinSettings, Scenario, scenario_from_dict
-from validate.gate import GateResult, check, require_gates
+from validate.gate import GateResult, check, gates_for
 from validate.metrics import Comparison, compare, compare_pair
 
 MODELS = ("galerkin", "lumped")
@@ -401,6 +401,8 @@ class Validation:
         The refinement study, if run.
     perturbations : list of str
         Assignments applied to one model only (empty for a normal check).
+    gate_source : str
+        Where the gates come from: the scenario file or the symmetric defaults.
     """
 
     scenario: Scenario
@@ -409,6 +411,7 @@ class Validation:
     gates: list[GateResult]
     convergence: ConvergenceStudy | None = None
     perturbations: list[str] = field(default_factory=list)
+    gate_source: str = "scenario file"
 
     @property
     def passed(self) -> bool:
@@ -444,13 +447,16 @@ def validate_scenario(
         The file's own ``[galerkin]`` settings, reported in the study beside the
         compared ones (see :func:`convergence_study`).
 
+    A scenario without ``[[validate.gate]]`` entries is checked against the symmetric
+    defaults of :func:`validate.gate.default_gates`.
+
     Raises
     ------
     HoistError
-        If the scenario has no gates, a perturbation is invalid, or the results do
-        not overlap.
+        If a perturbation is invalid or the results do not overlap.
     """
-    require_gates(scenario)
+    gates, gate_source = gates_for(scenario)
+    scenario = scenario.replace("validate", gates=gates)
     perturb = list(perturb or [])
     per_model = perturbed(scenario, perturb)
     results = dict(histories or {})
@@ -461,12 +467,12 @@ def validate_scenario(
         if not np.all(np.isfinite(np.column_stack([history[c] for c in history.channels]))):
             raise HoistError(f"the {model} result contains non-finite values")
     comparison: Comparison = compare(results["galerkin"], results["lumped"], scenario)
-    gates = check(comparison, scenario.validate.gates)
+    verdicts = check(comparison, gates)
     study = None
     run_study = scenario.validate.convergence if convergence is None else convergence
     if run_study:
         study = convergence_study(per_model, results["lumped"], as_specified)
-    return Validation(scenario, results, comparison, gates, study, perturb)
+    return Validation(scenario, results, comparison, verdicts, study, perturb, gate_source)
 
 
 def write_results(validation: Validation, out_dir: Path, suffix: str = ".csv") -> list[Path]:

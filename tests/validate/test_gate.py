@@ -8,8 +8,8 @@ import pytest
 
 from hoistcore.errors import HoistError, ScenarioError
 from hoistcore.scenario import Gate, load_scenario, scenario_from_dict
-from validate.gate import GateResult, check, gate_lines, require_gates, write_metric_table
-from validate.metrics import compare
+from validate.gate import GateResult, check, gate_lines, gates_for, write_metric_table
+from validate.metrics import SYMMETRIC_METRICS, compare
 
 
 def test_gate_bounds():
@@ -46,11 +46,18 @@ def test_check_passes_and_fails_on_known_inputs(scenario, pair, capsys):
     assert "1 FAILED" in lines[-1]
 
 
-def test_require_gates(scenario):
-    """A check without tolerances is refused before any run (it could never fail)."""
-    require_gates(scenario)
-    with pytest.raises(HoistError, match="no \\[\\[validate.gate\\]\\]"):
-        require_gates(scenario.replace("validate", gates=()))
+def test_default_gates_are_symmetric(scenario):
+    """Without gates of its own a scenario gets the file defaults, symmetric metrics only.
+
+    Fails if the defaults file is missing or gates an asymmetric metric (which would take
+    one model's side).
+    """
+    own, source = gates_for(scenario)
+    assert own == scenario.validate.gates and source == "scenario file"
+    defaults, source = gates_for(scenario.replace("validate", gates=()))
+    assert defaults and "default" in source
+    assert all(g.metric in SYMMETRIC_METRICS for g in defaults)
+    assert {g.channel for g in defaults} == {"u1", "u2", "uc", "ac", "T1", "T2"}
 
 
 def test_metric_table_csv(scenario, pair, tmp_path):
@@ -59,7 +66,7 @@ def test_metric_table_csv(scenario, pair, tmp_path):
     results = check(c, scenario.validate.gates)
     path = write_metric_table(c, results, tmp_path / "metrics.csv")
     rows = list(csv.DictReader(path.open()))
-    assert len(rows) == 6 * 10
+    assert len(rows) == 6 * (10 + 5)
     gated = [r for r in rows if r["verdict"]]
     assert {(r["channel"], r["metric"]) for r in gated} == {("u1", "rel_l2"), ("u2", "correlation")}
     assert (
