@@ -1,0 +1,20 @@
+"""Cross-validation of the Galerkin model against the lumped multibody model (issue #4).
+
+Modules
+-------
+metrics
+    Common time grid, zero-phase low-pass, every metric of ``hoistcore.scenario.METRICS``
+    per channel (:func:`validate.metrics.compare`). numpy and scipy only.
+gate
+    Tolerances from ``[[validate.gate]]`` (or ``suites/default-gates.toml``), the printed
+    tables and the metric CSV/TSV.
+runner
+    Runs both models, perturbs one of them for negative controls, the convergence study,
+    resonance passages, CSV exports (:func:`validate.runner.validate_scenario`).
+report
+    The PDF report and its PNG pages (imports matplotlib lazily).
+suite
+    Suite files (``suites/ci.toml``, ``suites/full.toml``) and their cases.
+cli
+    ``hoist validate`` and ``hoist suite`` (:func:`validate.cli.register`).
+"""
