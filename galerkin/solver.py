@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 from scipy.linalg.lapack import dgesv
+from threadpoolctl import threadpool_limits
 
 from galerkin.model import ParallelRopes
 from hoistcore.errors import ScenarioError, SimulationError
@@ -18,7 +19,9 @@ from hoistcore.scenario import Scenario
 #: stiff, heavily damped short-rope modes (decay rates up to ~1e9 1/s) are damped out
 #: in a few steps instead of ringing; second-order accuracy is kept.
 SPECTRAL_RADIUS = 0.8
-CHUNK = 256  # steps whose matrices are assembled together (bounded memory, vectorised)
+#: Bytes of effective matrices assembled at once: small enough to stay in cache, large
+#: enough that the vectorised assembly outweighs its Python overhead.
+CHUNK_BYTES = 2**20
 
 
 @dataclass(frozen=True)
@@ -101,6 +104,12 @@ def simulate(scenario: Scenario, progress: Progress | None = None) -> TimeHistor
         ``output.field_points > 0`` also the fields ``x1``, ``x2`` (m, positions along
         each rope) and ``u1``, ``u2`` (m, displacement there), each (samples, points).
     """
+    # BLAS threads only contend on these small matrices (3-5x slower on 2 cores)
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _simulate(scenario, progress)
+
+
+def _simulate(scenario: Scenario, progress: Progress | None) -> TimeHistory:
     started = time.perf_counter()
     system = ParallelRopes.from_scenario(scenario)
     per_sample, samples = _step_count(scenario)
@@ -125,8 +134,9 @@ def simulate(scenario: Scenario, progress: Progress | None = None) -> TimeHistor
     predict, gain = ga.step_operators(h)
     gain = gain[:, None]
 
-    for start in range(1, steps + 1, CHUNK):
-        stop = min(start + CHUNK, steps + 1)
+    chunk = int(np.clip(CHUNK_BYTES // (8 * dof**2), 16, 256))
+    for start in range(1, steps + 1, chunk):
+        stop = min(start + chunk, steps + 1)
         effective_t, forces, load = system.step_matrices(
             length[:, start:stop],
             speed[:, start:stop],
