@@ -490,7 +490,32 @@ def write_results(validation: Validation, out_dir: Path, suffix: str = ".csv") -
     paths.append(
         write_metric_table(validation.comparison, validation.gates, out_dir / f"metrics{suffix}")
     )
+    if validation.convergence is not None:
+        paths.append(
+            write_convergence_table(validation.convergence, out_dir / f"convergence{suffix}")
+        )
     scenario_file = out_dir / "scenario.toml"
     scenario_file.write_text(validation.scenario.to_toml())
     paths.append(scenario_file)
     return paths
+
+
+def write_convergence_table(study: ConvergenceStudy, path: Path) -> Path:
+    """One row per refinement level: family, level (n, m or s), rel_l2 and correlation of
+    u1 and u2 against the finest lumped run, wall time in s."""
+    import csv
+
+    path = Path(path)
+    with path.open("w", newline="") as fh:
+        writer = csv.writer(fh, delimiter="\t" if path.suffix.lower() == ".tsv" else ",")
+        writer.writerow(
+            ["family", "level", "rel_l2_u1", "rel_l2_u2", "corr_u1", "corr_u2", "wall_time_s"]
+        )
+        for r in study.rows:
+            writer.writerow(
+                [r.family, f"{r.level:g}"]
+                + [f"{r.rel_l2[c]:.6g}" for c in ("u1", "u2")]
+                + [f"{r.correlation[c]:.8f}" for c in ("u1", "u2")]
+                + [f"{r.wall_time_s:.2f}"]
+            )
+    return path

@@ -6,7 +6,13 @@ import pytest
 
 from validate.gate import check
 from validate.metrics import compare
-from validate.runner import ConvergenceRow, ConvergenceStudy, Validation, resonance_passages
+from validate.runner import (
+    ConvergenceRow,
+    ConvergenceStudy,
+    Validation,
+    resonance_passages,
+    write_results,
+)
 
 pytest.importorskip("matplotlib")
 
@@ -42,8 +48,12 @@ def test_report_with_convergence_page(scenario, pair, tmp_path):
     ]
     rows.append(ConvergenceRow("lumped-dt", 0.005, {"u1": 0.02, "u2": 0.02}, {"u1": 1, "u2": 1}, 1))
     study = ConvergenceStudy(rows, 0.005, "lumped", {"lumped-dt": 0.001, "lumped-dx": 1.0})
-    written = write_report(validation(scenario, pair, study), tmp_path / "r.pdf", png=False)
+    v = validation(scenario, pair, study)
+    written = write_report(v, tmp_path / "r.pdf", png=False)
     assert pdf_pages(written[0]) == 8 and len(written) == 1
+    exported = write_results(v, tmp_path / "out")
+    assert (tmp_path / "out" / "convergence.csv") in exported
+    assert (tmp_path / "out" / "convergence.csv").read_text().count("\n") == 1 + len(rows)
 
 
 def test_convergence_verdict():
