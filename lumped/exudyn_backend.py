@@ -6,7 +6,7 @@ Three choices make it fast (measured on the full paper run, 2 x 1502 segments; s
 * No constraints. A wound segment does nothing until its release, so it is not held
   at all: it is a free, unloaded, unconnected Node1D at rest, a trivial diagonal block
   of the Newton matrix. The sheave acts only through the top bushing, between the top
-  released segment and the first wound one (the anchor, at l_i(t) - P). That bushing is
+  released segment and the first wound one (the anchor, at S(l_i(t)) - P). That bushing is
   a spring-damper from ground whose position and velocity offsets follow the anchor.
   At a release the segment gets the sheave's position and velocity, its bushing to the
   segment below is switched on, and the top bushing moves up one segment.
@@ -303,7 +303,7 @@ class _StepControl:
         """Release every segment that the sheave has brought to the tangent point by t_k."""
         for i, rope in enumerate(self.ropes):
             chain = self.model.ropes[i]
-            while self.model.pay_out[i, k] >= chain.wound_offset[rope.released]:
+            while self.model.pay_out[i, k] >= chain.release_length[rope.released]:
                 self._release(i, k)
 
     def _release(self, i: int, k: int) -> None:
@@ -314,8 +314,8 @@ class _StepControl:
             raise HoistError(f"rope {i + 1}: ran out of modelled segments at t = {self.time} s")
         data = mbs.systemData
         q, v = data.GetODE2Coordinates(), data.GetODE2Coordinates_t()
-        q[rope.coordinate[c]] = self.model.pay_out[i, k] - chain.wound_offset[c] - self.fall[k]
-        v[rope.coordinate[c]] = self.model.pay_out_rate[i, k] - self.fall_rate[k]
+        q[rope.coordinate[c]] = self.model.sheave[i, k] - chain.wound_offset[c] - self.fall[k]
+        v[rope.coordinate[c]] = self.model.sheave_rate[i, k] - self.fall_rate[k]
         # the step starts from StartOfStep: setting only Current makes the modified
         # Newton method converge to a wrong state (a 28 m/s^2 spike at each release)
         types = self.exu.ConfigurationType
@@ -330,8 +330,8 @@ class _StepControl:
     def _drive(self, i: int, k: int) -> None:
         """Put the anchor of rope i (first wound segment) at its sheave state of t_k."""
         rope, chain = self.ropes[i], self.model.ropes[i]
-        anchor = self.model.pay_out[i, k] - chain.wound_offset[rope.released] - self.fall[k]
-        speed = self.model.pay_out_rate[i, k] - self.fall_rate[k]
+        anchor = self.model.sheave[i, k] - chain.wound_offset[rope.released] - self.fall[k]
+        speed = self.model.sheave_rate[i, k] - self.fall_rate[k]
         spring = rope.top_springs[rope.released - 1]
         self.mbs.SetObjectParameter(spring, "offset", float(anchor + chain.segment_length))
         self.mbs.SetObjectParameter(spring, "velocityOffset", float(speed))

@@ -6,16 +6,20 @@ from the head-sheave tangent point; segments still wound on the sheave have y < 
 Rope i is a chain of rigid segments ("cylinders") c = 1, 2, ... of length dx and mass
 rho dx. Segment 1 is pinned to lever end i, so it moves with it. Bushing c joins segment
 c to segment c + 1 with stiffness EA_i / dx and damping mu EA_i / dx on the relative
-velocity (Kelvin-Voigt on the material strain rate). The wound segments ride the sheave,
-whose surface pays out l_i(t) = l(t) + e_i(t): segment c sits at y_c = l_i(t) - P_c,
-where P_c is its offset above segment 1 along the rope. It is released when it reaches
-the tangent point, l_i(t) >= P_c (the paper's "(i - 1) theta" rule: the sheave has turned
-by the arc of the c - 1 segments below it), and from then on moves freely.
+velocity (Kelvin-Voigt on the material strain rate).
+
+The prescribed pay-out l_i(t) = l(t) + e_i(t) is the length of rope (unstretched
+material, as in the small-strain continuum model) that has passed the tangent point.
+Segment c is released when l_i(t) >= (c - 1) dx: the paper's rule, the sheave has
+turned by the arc of the c - 1 segments below it. Until then it rides the sheave at
+y_c = S(l_i(t)) - P_c, where P_c is its arc offset above segment 1 on the wound rope
+and S(l) the arc offset of the material point at the tangent point (S(l) = P_c when
+l = (c - 1) dx, linear in between); after it moves freely.
 
 Pre-strain: wound segments are spaced by dx (1 + eps_c), eps_c the static strain that
 bushing c carries once hanging, so the quasi-static chain is a rigid translation of the
-released segments with the pay-out and a release changes no force. Without pre-strain,
-P_c = (c - 1) dx and each newly released bushing starts slack.
+wound and released segments along the rope path and a release changes no force.
+Without pre-strain, P_c = (c - 1) dx and each newly released bushing starts slack.
 """
 
 from __future__ import annotations
@@ -49,8 +53,7 @@ class RopeChain:
         Static tension T_c of bushing c (index c - 1), N: it carries half the suspended
         mass and segments 1..c.
     wound_offset : numpy.ndarray
-        P_c (index c - 1), m: offset of segment c above segment 1 along the rope while
-        wound (and its release threshold for l_i).
+        P_c (index c - 1), m: arc offset of segment c above segment 1 while wound.
     static_offset : numpy.ndarray
         Q_c (index c - 1), m: the same offset in the statically stretched hanging chain.
     """
@@ -68,27 +71,46 @@ class RopeChain:
         """Number of segments modelled (enough for the longest rope, plus the anchor)."""
         return len(self.wound_offset)
 
+    @property
+    def release_length(self) -> np.ndarray:
+        """Pay-out at which segment c (index c - 1) reaches the tangent point, (c - 1) dx, m."""
+        return self.segment_length * np.arange(self.segments)
+
     def released_count(self, length) -> np.ndarray:
-        """Number of released segments when the pay-out is ``length`` (m)."""
-        return np.searchsorted(self.wound_offset, np.asarray(length), side="right")
+        """Number of released segments once the pay-out has reached ``length`` (m)."""
+        return np.searchsorted(self.release_length, np.asarray(length), side="right")
+
+    def sheave_position(self, length, rate=0.0) -> tuple[np.ndarray, np.ndarray]:
+        """Arc offset S of the tangent point on the wound rope (m) and its rate (m/s).
+
+        ``length`` and ``rate`` are the pay-out l_i and v_i. A wound segment c sits at
+        y_c = S - P_c and moves at dS/dt: with pre-strain the stretched rope runs over
+        the sheave (1 + eps) times faster than the material pays out.
+        """
+        length = np.asarray(length, dtype=float)
+        position = np.interp(length, self.release_length, self.wound_offset)
+        index = np.clip(self.released_count(length) - 1, 0, self.segments - 2)
+        stretch = (self.wound_offset[index + 1] - self.wound_offset[index]) / self.segment_length
+        return position, stretch * np.asarray(rate, dtype=float)
 
     def reference_end(self, length, released) -> np.ndarray:
         """Quasi-static depth of the rope end (segment 1) of this discrete chain, m.
 
-        The first wound segment (index ``released``) sits at l_i - P; the released
+        The first wound segment (index ``released``) sits at S(l_i) - P; the released
         bushings below it carry their static tension.
         """
         released = np.asarray(released)
-        return np.asarray(length) - self.wound_offset[released] + self.static_offset[released]
+        sheave, _ = self.sheave_position(length)
+        return sheave - self.wound_offset[released] + self.static_offset[released]
 
     def release_times(self, times: np.ndarray, length: np.ndarray) -> np.ndarray:
         """Release time of every segment on a time grid, s (NaN: never released).
 
-        A segment is released at the first grid time at which l_i(t) >= P_c; segments
-        hanging at t = 0 get 0.
+        A segment is released at the first grid time at which l_i(t) >= (c - 1) dx;
+        segments hanging at t = 0 get 0.
         """
         ever = np.maximum.accumulate(length)
-        index = np.searchsorted(ever, self.wound_offset, side="left")
+        index = np.searchsorted(ever, self.release_length, side="left")
         out = np.full(self.segments, np.nan)
         ok = index < len(times)
         out[ok] = times[index[ok]]
@@ -146,6 +168,9 @@ class ChainModel:
         t_k = k h for k = 0..K, s.
     pay_out, pay_out_rate : numpy.ndarray
         l_i(t_k) and v_i(t_k), shape (2, K + 1), m and m/s.
+    sheave, sheave_rate : numpy.ndarray
+        S(l_i(t_k)) and its rate, shape (2, K + 1), m and m/s: where the wound segments
+        are (see :meth:`RopeChain.sheave_position`).
     output_stride : int
         Steps per output sample.
     prestrain : bool
@@ -159,6 +184,8 @@ class ChainModel:
     step_times: np.ndarray
     pay_out: np.ndarray
     pay_out_rate: np.ndarray
+    sheave: np.ndarray
+    sheave_rate: np.ndarray
     output_stride: int
     prestrain: bool
 
@@ -179,11 +206,10 @@ class ChainModel:
         so the run starts without a transient.
         """
         chain = self.ropes[rope]
-        length = self.pay_out[rope, 0]
-        released = int(chain.released_count(length))
-        anchor = length - chain.wound_offset[released]
+        released = int(chain.released_count(self.pay_out[rope, 0]))
+        anchor = self.sheave[rope, 0] - chain.wound_offset[released]
         depth = anchor + chain.static_offset[released] - chain.static_offset[:released]
-        return released, depth, float(self.pay_out_rate[rope, 0])
+        return released, depth, float(self.sheave_rate[rope, 0])
 
 
 def _check_settings(scenario: Scenario) -> None:
@@ -284,6 +310,7 @@ def build_model(scenario: Scenario) -> ChainModel:
         mass_matrix=mass_matrix,
         weight=np.full(2, half_load * g),
     )
+    sheave = [ropes[i].sheave_position(pay_out[i], rate[i]) for i in range(2)]
     return ChainModel(
         ropes=(ropes[0], ropes[1]),
         lever=lever,
@@ -292,6 +319,8 @@ def build_model(scenario: Scenario) -> ChainModel:
         step_times=step_times,
         pay_out=pay_out,
         pay_out_rate=rate,
+        sheave=np.array([position for position, _ in sheave]),
+        sheave_rate=np.array([speed for _, speed in sheave]),
         output_stride=stride,
         prestrain=settings.prestrain,
     )

@@ -58,21 +58,22 @@ def closed_form_stretch(scenario, released):
 
 @pytest.mark.parametrize("prestrain", [True, False])
 def test_static_reference_matches_closed_form(prestrain):
-    """The quasi-static rope end of the discrete chain sits the closed-form stretch below
-    the chain's unstretched hang. Wrong bushing tensions (forgetting the lever mass or
-    the segment at the lever end) would move every dynamic displacement by millimetres,
-    the size of the early responses."""
+    """The quasi-static rope end of the discrete chain hangs the closed-form stretch of
+    its released bushings below their unstretched length. Wrong bushing tensions
+    (forgetting the lever mass or the segment at the lever end) would move every
+    dynamic displacement by millimetres, the size of the early responses."""
     scenario = hang(length=20.0, prestrain=prestrain)
-    model = build_model(scenario)
-    chain = model.ropes[0]
+    chain = build_model(scenario).ropes[0]
     n = int(chain.released_count(20.0))
+    assert n == 21  # segment 21 is exactly at the tangent point
     end = chain.reference_end(20.0, n)
-    anchor = 20.0 - chain.wound_offset[n]
+    anchor = chain.sheave_position(20.0)[0] - chain.wound_offset[n]
     unstretched = n * scenario.lumped.segment_length
     assert end - anchor - unstretched == pytest.approx(closed_form_stretch(scenario, n), rel=1e-12)
-    if prestrain:
-        # pre-strained winding: the quasi-static end follows the pay-out exactly
-        assert end == pytest.approx(20.0, abs=1e-12)
+    # pre-strained, the bushing from the tangent point up to the first wound segment
+    # already carries its static strain; unstrained, it is slack while wound
+    hanging = n - 1 if prestrain else n
+    assert end == pytest.approx(20.0 + closed_form_stretch(scenario, hanging), abs=1e-12)
 
 
 def test_release_rule_is_the_sheave_turn():
