@@ -132,3 +132,18 @@ def test_time_step_must_divide_output_interval(paper):
     """A step that does not divide dt would sample off the grid: refuse it by key."""
     with pytest.raises(ScenarioError, match="galerkin.time_step"):
         simulate(paper.replace("galerkin", time_step=0.003))
+
+
+def test_table_excitation_reproduces_the_sine(paper, tmp_path):
+    """A CSV table sampled from e_2 = 0.01 sin(2 pi t) every 10 ms must drive the model
+    like the sine itself: the spline's acceleration error is O(dt^2), about 1e-3."""
+    t = np.arange(0.0, 30.001, 0.01)
+    table = tmp_path / "e2.csv"
+    np.savetxt(table, np.column_stack([t, 0.01 * np.sin(2 * np.pi * t)]), delimiter=",")
+    window = paper.replace("output", t_end=30.0).replace("galerkin", basis="enriched")
+    tabled = window.replace(
+        None, excitation=(window.excitation[0], Excitation("table", file=table, index=1))
+    )
+    sine, from_table = simulate(window), simulate(tabled)
+    for channel in ("u1", "u2"):
+        assert rel_l2(from_table[channel], sine[channel]) < 5e-3, channel
