@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import platform
+import textwrap
 from importlib import metadata
 from pathlib import Path
 
@@ -65,7 +66,11 @@ def _other_style(n_points: int) -> dict:
 
 def _model_settings(meta: dict) -> str:
     skip = {"model", "wall_time_s", "scenario", "partial"}
-    items = [f"{k}={v}" for k, v in meta.items() if k not in skip and not isinstance(v, dict)]
+    items = [
+        f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
+        for k, v in meta.items()
+        if k not in skip and not isinstance(v, dict)
+    ]
     return ", ".join(items) or "(no settings recorded)"
 
 
@@ -110,9 +115,15 @@ def title_page(plt, v: Validation):
     for name, h in v.histories.items():
         wall = h.meta.get("wall_time_s")
         wall_text = f"{float(wall):.1f} s" if wall is not None else "unknown"
-        lines.append(f"{name:<13} run time {wall_text}; {_model_settings(h.meta)}")
+        text = f"{name:<13} run time {wall_text}; {_model_settings(h.meta)}"
+        lines += textwrap.wrap(text, width=110, subsequent_indent=" " * 14)
         if h.partial:
             lines.append(f"{'':<13} PARTIAL: ends at {h.t[-1]:g} s")
+    headline = ", ".join(
+        f"{ch} rel_l2 {c.value(ch, 'rel_l2'):.3%} corr {c.value(ch, 'correlation'):.6f}"
+        for ch in ("u1", "u2")
+    )
+    lines += [f"agreement     {headline}; gates from the {v.gate_source}"]
     lines += [
         "",
         f"reference     {c.reference_model} (rel_l2, nrmse and peak_diff are normalised by it;",
