@@ -487,7 +487,7 @@ def test_string_mass_in_file(tmp_path, fig6_text):
 def test_float_modes_in_file(tmp_path, fig6_text):
     """modes = 10.0 is refused: the number of trial functions must be an integer."""
     with expect_error("galerkin.modes", "integer"):
-        load_text(tmp_path, sub(fig6_text, "modes = 10", "modes = 10.0"))
+        load_text(tmp_path, sub(fig6_text, "\nmodes = 10", "\nmodes = 10.0"))
 
 
 def test_single_axial_stiffness_in_file(tmp_path, fig6_text):
