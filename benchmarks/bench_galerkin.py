@@ -24,23 +24,41 @@ from hoistcore.scenario import Scenario, load_scenario
 
 
 def naive_radau(scenario: Scenario) -> np.ndarray:
-    """u1 at the output times from Radau with inverses in the right-hand side."""
+    """u1 at the output times from Radau (analytic Jacobian) with the mass matrix
+    inverted at every right-hand-side and Jacobian call."""
     system = ParallelRopes.from_scenario(scenario)
     dof = 2 * system.modes
 
-    def rhs(t, y):
+    def matrices(t):
         kin = [scenario.rope_kinematics(i, np.array([t])) for i in range(2)]
         length, speed, accel = (
             np.stack([getattr(k, f) for k in kin]) for f in ("position", "velocity", "acceleration")
         )
         mass, damping, stiffness, load = system.system(length, speed, accel)
+        inverse = np.linalg.inv(mass[0])
+        return inverse, damping[0], stiffness[0], load[0]
+
+    def rhs(t, y):
+        inverse, damping, stiffness, load = matrices(t)
         q, qd = y[:dof], y[dof:]
-        qdd = np.linalg.inv(mass[0]) @ (load[0] - damping[0] @ qd - stiffness[0] @ q)
-        return np.concatenate([qd, qdd])
+        return np.concatenate([qd, inverse @ (load - damping @ qd - stiffness @ q)])
+
+    def jacobian(t, y):
+        inverse, damping, stiffness, _ = matrices(t)
+        return np.block(
+            [[np.zeros((dof, dof)), np.eye(dof)], [-inverse @ stiffness, -inverse @ damping]]
+        )
 
     t = scenario.times()
     sol = solve_ivp(
-        rhs, (0.0, t[-1]), np.zeros(2 * dof), method="Radau", t_eval=t, rtol=1e-6, atol=1e-10
+        rhs,
+        (0.0, t[-1]),
+        np.zeros(2 * dof),
+        method="Radau",
+        t_eval=t,
+        jac=jacobian,
+        rtol=1e-6,
+        atol=1e-10,
     )
     return system.end_values(sol.y[:dof].T)[:, 0]
 
