@@ -234,13 +234,22 @@ class _StepControl:
         self.ends = [rope.coordinate[0] for rope in ropes]
         self.fall = 0.5 * model.gravity * model.step_times**2
         self.fall_rate = model.gravity * model.step_times
+        # plain Python lists: this callback runs every step, and per-element access to
+        # numpy arrays costs several times more
+        self.pay_out = model.pay_out.tolist()
+        self.anchor_base = (model.sheave - self.fall).tolist()
+        self.anchor_speed = (model.sheave_rate - self.fall_rate).tolist()
+        self.release_length = [chain.release_length.tolist() for chain in model.ropes]
+        self.spring_offset = [
+            (chain.segment_length - chain.wound_offset).tolist() for chain in model.ropes
+        ]
         # the solver evaluates initial accelerations before the first callback
         for i in range(2):
             self._drive(i, 0)
 
     def __call__(self, mbs, t: float) -> bool:
         k = int(round(t / self.h)) - 1
-        self.time = float(self.model.step_times[k])
+        self.time = k * self.h
         try:
             self._release_due(k)
             if k % self.model.output_stride == 0 and not self._sample(k):
@@ -302,8 +311,7 @@ class _StepControl:
     def _release_due(self, k: int) -> None:
         """Release every segment that the sheave has brought to the tangent point by t_k."""
         for i, rope in enumerate(self.ropes):
-            chain = self.model.ropes[i]
-            while self.model.pay_out[i, k] >= chain.release_length[rope.released]:
+            while self.pay_out[i][k] >= self.release_length[i][rope.released]:
                 self._release(i, k)
 
     def _release(self, i: int, k: int) -> None:
@@ -329,9 +337,8 @@ class _StepControl:
 
     def _drive(self, i: int, k: int) -> None:
         """Put the anchor of rope i (first wound segment) at its sheave state of t_k."""
-        rope, chain = self.ropes[i], self.model.ropes[i]
-        anchor = self.model.sheave[i, k] - chain.wound_offset[rope.released] - self.fall[k]
-        speed = self.model.sheave_rate[i, k] - self.fall_rate[k]
+        rope = self.ropes[i]
+        offset = self.anchor_base[i][k] + self.spring_offset[i][rope.released]
         spring = rope.top_springs[rope.released - 1]
-        self.mbs.SetObjectParameter(spring, "offset", float(anchor + chain.segment_length))
-        self.mbs.SetObjectParameter(spring, "velocityOffset", float(speed))
+        self.mbs.SetObjectParameter(spring, "offset", offset)
+        self.mbs.SetObjectParameter(spring, "velocityOffset", self.anchor_speed[i][k])

@@ -25,6 +25,7 @@ Without pre-strain, P_c = (c - 1) dx and each newly released bushing starts slac
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -71,7 +72,7 @@ class RopeChain:
         """Number of segments modelled (enough for the longest rope, plus the anchor)."""
         return len(self.wound_offset)
 
-    @property
+    @cached_property
     def release_length(self) -> np.ndarray:
         """Pay-out at which segment c (index c - 1) reaches the tangent point, (c - 1) dx, m."""
         return self.segment_length * np.arange(self.segments)
