@@ -107,6 +107,16 @@ def test_bad_settings_name_the_key(section, changes, key):
     assert info.value.key == key
 
 
+def test_hauling_rope_back_in_is_refused():
+    """An excitation that pulls rope back over the sheave by more than half a segment
+    would need released segments wound back on, which the release strategy cannot do."""
+    wobble = Excitation(kind="sine", amplitude=(0.8,), frequency=(1.0,), phase=(0.0,))
+    scenario = short_trip(initial_length=10.0).replace(excitation=(wobble, NONE))
+    with pytest.raises(ScenarioError) as info:
+        lumped.simulate(scenario)
+    assert info.value.key == "excitation[0]"
+
+
 def test_non_positive_step_is_refused():
     """Checked where the scenario is built, so no solver ever sees it."""
     with pytest.raises(ScenarioError) as info:
@@ -169,7 +179,10 @@ def test_static_hang_stays_put(prestrain):
     for name in ("T1", "T2"):
         np.testing.assert_allclose(result[name], weight, rtol=1e-9)
     assert np.abs(result["ac"]).max() < 1e-6
-    assert result.meta["model"] == "lumped" and not result.partial
+    meta = result.meta
+    assert meta["model"] == "lumped" and meta["backend"] == "exudyn" and not result.partial
+    assert meta["prestrain"] is prestrain and meta["steps"] == 500
+    assert {"segment_length", "time_step", "wall_time_s"} <= set(meta)
 
 
 def _bump_excitation(path, t_end, rope):
