@@ -10,7 +10,9 @@ Conventions
 ``reference`` is the model named by ``[validate] reference``; asymmetric metrics
 (``rel_l2``, ``nrmse``, ``peak_diff``) are normalised by it. The others do not change
 when the two models swap roles (``russell_magnitude`` only changes sign), which is why
-the shipped gates use them wherever they can.
+the shipped gates use them wherever they can. ``peak_time_diff`` jumps by a period when
+two peaks of nearly equal height swap rank (0.5 s on the Fig. 6 acceleration), so the
+shipped files report it without gating it.
 """
 
 from __future__ import annotations
