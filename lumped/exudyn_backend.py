@@ -204,7 +204,7 @@ class ExudynBackend:
         ti = settings.timeIntegration
         ti.numberOfSteps = model.steps
         ti.endTime = float(model.step_times[-1])
-        ti.verboseMode = 0
+        ti.verboseMode = 1 if self.show_timers else 0
         ti.adaptiveStep = False
         ti.newton.useModifiedNewton = True
         ti.newton.relativeTolerance = NEWTON_TOLERANCE
