@@ -6,8 +6,9 @@ Three choices make it fast (measured on the full paper run, 2 x 1502 segments; s
 * No constraints. A wound segment does nothing until its release, so it is not held
   at all: it is a free, unloaded, unconnected Node1D at rest, a trivial diagonal block
   of the Newton matrix. The sheave acts only through the top bushing, between the top
-  released segment and the first wound one (the anchor, at S(l_i(t)) - P). That bushing is
-  a spring-damper from ground whose position and velocity offsets follow the anchor.
+  released segment and the first wound one (the anchor, at S(l_i(t)) - P). That
+  bushing is a spring-damper from ground whose position and velocity offsets follow
+  the anchor.
   At a release the segment gets the sheave's position and velocity, its bushing to the
   segment below is switched on, and the top bushing moves up one segment.
 * No loads. The model is integrated in a freely falling frame, y' = y - g t^2 / 2, in
@@ -232,6 +233,8 @@ class _StepControl:
         self.error: Exception | None = None
         self.next_progress = 0.0
         self.ends = [rope.coordinate[0] for rope in ropes]
+        # after 160 s the frame has fallen 126 km; doubles still resolve 3e-11 m there,
+        # far below the millimetre stretch of a bushing
         self.fall = 0.5 * model.gravity * model.step_times**2
         self.fall_rate = model.gravity * model.step_times
         # plain Python lists: this callback runs every step, and per-element access to
