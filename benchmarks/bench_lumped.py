@@ -51,6 +51,20 @@ def agreement(scenario, run, reference) -> dict[str, tuple[float, float]]:
     return out
 
 
+def release_jolt(scenario, history) -> str:
+    """Top-bushing tension range and the > 5 Hz ripple of u1 and T1 during the cruise."""
+    t = history.t
+    cruise = np.isclose(scenario.motion.profile(t).velocity, scenario.motion.max_speed)
+    b, a = butter(4, 5.0 / (0.5 / (t[1] - t[0])), btype="high")
+    ripple_u = np.std(filtfilt(b, a, history["u1"])[cruise])
+    ripple_t = np.std(filtfilt(b, a, history["T1"])[cruise])
+    top = history["Ttop1"][cruise]
+    return (
+        f"cruise: top tension {top.min() / 1e3:.1f} to {top.max() / 1e3:.1f} kN, "
+        f"ripple > 5 Hz: u1 {ripple_u:.2e} m rms, T1 {ripple_t:.0f} N rms"
+    )
+
+
 def describe(label, values) -> str:
     return f"{label}: " + "  ".join(
         f"{k} {100 * rl2:.3f} % / {cor:.6f}" for k, (rl2, cor) in values.items()
@@ -109,6 +123,7 @@ def main(argv=None) -> None:
             f"wall {wall:.1f} s (median of {len(walls)}: "
             f"{', '.join(f'{w:.1f}' for w in walls)}), {steps / wall:.0f} steps/s"
         )
+        print("   " + release_jolt(scenario, history))
         if galerkin_reference is not None:
             print("   " + describe("vs Galerkin", agreement(scenario, history, galerkin_reference)))
         results.append((label, scenario, history))

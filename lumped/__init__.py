@@ -52,7 +52,8 @@ def simulate(
     hoistcore.results.TimeHistory
         Channels u1, u2, uc (m, dynamic displacement, downward positive), ac (m/s^2,
         total conveyance acceleration, downward positive), T1, T2 (N, rope tension at
-        the lever), lever_angle (rad), released1, released2 on ``scenario.times()``.
+        the lever), lever_angle (rad), released1, released2, Ttop1, Ttop2 (N, tension
+        of the top bushing at the sheave) on ``scenario.times()``.
         After Ctrl-C, the samples computed so far with ``meta["partial"] = True`` and
         ``meta["stop_reason"] = "interrupted"``.
 
@@ -112,6 +113,8 @@ def to_time_history(
         "lever_angle": np.arcsin(np.clip(tilt / model.lever.length, -1.0, 1.0)),
         "released1": released[:, 0].astype(float),
         "released2": released[:, 1].astype(float),
+        "Ttop1": raw["top_tension"][:, 0],
+        "Ttop2": raw["top_tension"][:, 1],
     }
     settings = scenario.lumped
     partial = record.stop_reason != "completed"

@@ -22,6 +22,8 @@ class RunRecord:
         ends (the lever ends), one entry per sample.
     released : list of tuple of int
         Released segments per rope at each sample.
+    top_tension : list of tuple of float
+        Tension of the top bushing of each rope (at the sheave), N.
     steps : int
         Integration steps completed.
     stop_reason : str
@@ -34,6 +36,7 @@ class RunRecord:
     end_velocity: list[tuple[float, float]] = field(default_factory=list)
     end_acceleration: list[tuple[float, float]] = field(default_factory=list)
     released: list[tuple[int, int]] = field(default_factory=list)
+    top_tension: list[tuple[float, float]] = field(default_factory=list)
     steps: int = 0
     stop_reason: str = "completed"
     message: str = ""
@@ -49,6 +52,7 @@ class RunRecord:
             "end_velocity": np.array(self.end_velocity, dtype=float).reshape(-1, 2),
             "end_acceleration": np.array(self.end_acceleration, dtype=float).reshape(-1, 2),
             "released": np.array(self.released, dtype=int).reshape(-1, 2),
+            "top_tension": np.array(self.top_tension, dtype=float).reshape(-1, 2),
         }
 
 

@@ -309,7 +309,18 @@ class _StepControl:
         rec.end_velocity.append(velocity)
         rec.end_acceleration.append(accel)
         rec.released.append((self.ropes[0].released, self.ropes[1].released))
+        rec.top_tension.append(tuple(self._top_tension(i, k, q, v) for i in range(2)))
         return True
+
+    def _top_tension(self, i: int, k: int, q, v) -> float:
+        """Force in the bushing from the top released segment to the sheave at t_k, N."""
+        rope, chain = self.ropes[i], self.model.ropes[i]
+        top = rope.coordinate[rope.released - 1]
+        offset = self.anchor_base[i][k] + self.spring_offset[i][rope.released]
+        stretch_rate = v[top] - self.anchor_speed[i][k]
+        return float(
+            chain.axial_stiffness * (q[top] - offset) + chain.bushing_damping * stretch_rate
+        )
 
     def _release_due(self, k: int) -> None:
         """Release every segment that the sheave has brought to the tangent point by t_k."""

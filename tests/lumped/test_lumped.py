@@ -150,6 +150,7 @@ def test_divergence_raises_with_partial_history(monkeypatch):
                 record.end_velocity.append((0.0, 0.0))
                 record.end_acceleration.append((0.0, 0.0))
                 record.released.append((1, 1))
+                record.top_tension.append((3.3e5, 3.3e5))
             record.stop_reason, record.message = "diverged", "non-finite by t = 0.010 s"
             return record
 
@@ -179,6 +180,9 @@ def test_static_hang_stays_put(prestrain):
     for name in ("T1", "T2"):
         np.testing.assert_allclose(result[name], weight, rtol=1e-9)
     assert np.abs(result["ac"]).max() < 1e-6
+    # the top bushing carries the lever share and every hanging segment
+    top = build_model(scenario).ropes[0].static_tension[int(result["released1"][0]) - 1]
+    np.testing.assert_allclose(result["Ttop1"], top, rtol=1e-9)
     meta = result.meta
     assert meta["model"] == "lumped" and meta["backend"] == "exudyn" and not result.partial
     assert meta["prestrain"] is prestrain and meta["steps"] == 500
