@@ -17,9 +17,9 @@ class RunRecord:
 
     Parameters
     ----------
-    end_depth, end_velocity, end_acceleration : list of tuple of float
-        (rope 1, rope 2) depth (m), velocity (m/s) and acceleration (m/s^2) of the rope
-        ends (the lever ends), one entry per sample.
+    end_depth, end_acceleration : list of tuple of float
+        (rope 1, rope 2) depth (m) and acceleration (m/s^2) of the rope ends (the lever
+        ends), in the fixed frame, one entry per sample.
     released : list of tuple of int
         Released segments per rope at each sample.
     top_tension : list of tuple of float
@@ -33,7 +33,6 @@ class RunRecord:
     """
 
     end_depth: list[tuple[float, float]] = field(default_factory=list)
-    end_velocity: list[tuple[float, float]] = field(default_factory=list)
     end_acceleration: list[tuple[float, float]] = field(default_factory=list)
     released: list[tuple[int, int]] = field(default_factory=list)
     top_tension: list[tuple[float, float]] = field(default_factory=list)
@@ -49,7 +48,6 @@ class RunRecord:
         """The samples as arrays of shape (samples, 2)."""
         return {
             "end_depth": np.array(self.end_depth, dtype=float).reshape(-1, 2),
-            "end_velocity": np.array(self.end_velocity, dtype=float).reshape(-1, 2),
             "end_acceleration": np.array(self.end_acceleration, dtype=float).reshape(-1, 2),
             "released": np.array(self.released, dtype=int).reshape(-1, 2),
             "top_tension": np.array(self.top_tension, dtype=float).reshape(-1, 2),

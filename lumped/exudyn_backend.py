@@ -296,9 +296,8 @@ class _StepControl:
         v = data.GetODE2Coordinates_t()
         a = data.GetODE2Coordinates_tt()
         e1, e2 = self.ends
-        fall, rate, g = self.fall[k], self.fall_rate[k], self.model.gravity
+        fall, g = self.fall[k], self.model.gravity
         depth = (float(q[e1] + fall), float(q[e2] + fall))
-        velocity = (float(v[e1] + rate), float(v[e2] + rate))
         accel = (float(a[e1] + g), float(a[e2] + g))
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v)) and np.all(np.isfinite(a))):
             self.record.stop_reason = "diverged"
@@ -306,7 +305,6 @@ class _StepControl:
             return False
         rec = self.record
         rec.end_depth.append(depth)
-        rec.end_velocity.append(velocity)
         rec.end_acceleration.append(accel)
         rec.released.append((self.ropes[0].released, self.ropes[1].released))
         rec.top_tension.append(tuple(self._top_tension(i, k, q, v) for i in range(2)))

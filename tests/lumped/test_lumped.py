@@ -147,7 +147,6 @@ def test_divergence_raises_with_partial_history(monkeypatch):
             record = RunRecord(steps=2)
             for _ in range(2):
                 record.end_depth.append((1.0, 1.0))
-                record.end_velocity.append((0.0, 0.0))
                 record.end_acceleration.append((0.0, 0.0))
                 record.released.append((1, 1))
                 record.top_tension.append((3.3e5, 3.3e5))
