@@ -9,32 +9,14 @@ import argparse
 import json
 import sys
 from collections.abc import Callable
-from contextlib import contextmanager
 from pathlib import Path
 
 from hoistcore.errors import HoistError, SimulationError
+from hoistcore.progress import progress_bar
 from hoistcore.results import TimeHistory
 from hoistcore.scenario import Scenario, load_scenario, preset_names
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
-
-
-@contextmanager
-def progress_bar(total: float, label: str):
-    """A tqdm bar over simulated seconds on a terminal; silent when not a terminal."""
-    from tqdm import tqdm
-
-    bar = tqdm(total=round(total, 6), unit="s sim", desc=label, disable=None, leave=False)
-    reached = [0.0]
-
-    def update(t: float) -> None:
-        bar.update(max(t - reached[0], 0.0))
-        reached[0] = max(t, reached[0])
-
-    try:
-        yield update
-    finally:
-        bar.close()
 
 
 def _scenario_arg(parser: argparse.ArgumentParser) -> None:
@@ -65,7 +47,8 @@ def _with_output(scenario: Scenario, args) -> Scenario:
 def _run_and_save(model: str, simulate: Callable, scenario: Scenario, out: Path) -> int:
     if out.suffix.lower() not in (".csv", ".tsv", ".npz"):
         raise HoistError(f"--out '{out}': must end in .csv, .tsv or .npz")
-    with progress_bar(scenario.t_end, f"{model} {scenario.name}") as progress:
+    time_step = getattr(scenario, model).time_step
+    with progress_bar(scenario.t_end, f"{model} {scenario.name}", time_step) as progress:
         try:
             result = simulate(scenario, progress=progress)
         except SimulationError as exc:
@@ -113,6 +96,7 @@ def cmd_run_lumped(args) -> int:
         backend=args.backend,
         segment_length=args.segment_length,
         time_step=args.time_step,
+        prestrain=args.prestrain,
     )
     return _run_and_save("lumped", simulate, scenario, Path(args.out))
 
@@ -190,14 +174,21 @@ def build_parser() -> argparse.ArgumentParser:
         help="the lumped-mass multibody model (ADAMS replacement)",
         description=(
             "Run the lumped-mass model with the sheave-release driving strategy; writes "
-            "the Galerkin columns plus lever_angle, released1, released2. Ctrl-C stops "
-            "cleanly and writes the partial result (exit 1)."
+            "the Galerkin columns plus lever_angle (rad), released1, released2 (segments "
+            "paid out) and Ttop1, Ttop2 (tension at the sheave, N). Ctrl-C stops cleanly "
+            "and writes the partial result, marked partial (exit 1)."
         ),
     )
     _scenario_arg(lum)
     lum.add_argument("--backend", choices=("exudyn", "pybullet"), help="multibody engine")
     lum.add_argument("--segment-length", type=float, metavar="DX", help="segment length, m")
     lum.add_argument("--time-step", type=float, metavar="H", help="integrator step, s")
+    lum.add_argument(
+        "--prestrain",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="pre-strain wound segments to their release tension (default from the scenario)",
+    )
     _output_overrides(lum)
     lum.add_argument("--out", required=True, metavar="FILE", help="result file, .csv/.tsv/.npz")
     lum.set_defaults(func=cmd_run_lumped)

@@ -6,7 +6,6 @@ without either solver (or Exudyn) installed.
 
 from __future__ import annotations
 
-import sys
 import time
 import tomllib
 from dataclasses import dataclass, field
@@ -15,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from hoistcore.errors import HoistError, ScenarioError
+from hoistcore.progress import progress_bar
 from hoistcore.results import TimeHistory
 from hoistcore.scenario import GalerkinSettings, Scenario, scenario_from_dict
 from validate.gate import GateResult, check, gates_for
@@ -109,21 +109,6 @@ def perturbed(scenario: Scenario, assignments: list[str]) -> dict[str, Scenario]
 # --- running the models ------------------------------------------------------------------
 
 
-def _progress_bar(label: str, total: float):
-    """A tqdm bar over simulated time on a terminal, else a no-op callback."""
-    if not sys.stderr.isatty():
-        return None, None
-    from tqdm import tqdm
-
-    bar = tqdm(total=round(total, 3), desc=label, unit="s", leave=False, file=sys.stderr)
-
-    def update(t: float) -> None:
-        bar.n = round(min(t, total), 3)
-        bar.refresh()
-
-    return update, bar
-
-
 def run_model(model: str, scenario: Scenario, label: str = "") -> TimeHistory:
     """Run ``model`` ("galerkin" or "lumped") on ``scenario``, timing it.
 
@@ -133,13 +118,10 @@ def run_model(model: str, scenario: Scenario, label: str = "") -> TimeHistory:
         from galerkin import simulate
     else:
         from lumped import simulate
-    update, bar = _progress_bar(label or model, scenario.t_end)
     start = time.perf_counter()
-    try:
+    time_step = getattr(scenario, model).time_step
+    with progress_bar(scenario.t_end, label or model, time_step) as update:
         history = simulate(scenario, progress=update)
-    finally:
-        if bar is not None:
-            bar.close()
     history.meta.setdefault("wall_time_s", time.perf_counter() - start)
     history.meta.setdefault("model", model)
     return history
