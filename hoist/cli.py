@@ -15,6 +15,7 @@ from hoistcore.errors import HoistError, SimulationError
 from hoistcore.progress import progress_bar
 from hoistcore.results import TimeHistory
 from hoistcore.scenario import Scenario, load_scenario, preset_names
+from validate.cli import register as register_validation
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -217,12 +218,7 @@ def build_parser() -> argparse.ArgumentParser:
     _scenario_arg(show)
     show.set_defaults(func=cmd_scenario)
 
-    try:
-        from validate.cli import register
-    except ImportError:
-        pass
-    else:
-        register(commands)
+    register_validation(commands)
     return parser
 
 
