@@ -158,9 +158,7 @@ class Motion:
 
     @property
     def profile(self) -> TrapezoidProfile:
-        return TrapezoidProfile(
-            self.initial_length, self.travel, self.max_speed, self.acceleration
-        )
+        return TrapezoidProfile(self.initial_length, self.travel, self.max_speed, self.acceleration)
 
     @property
     def duration(self) -> float:
