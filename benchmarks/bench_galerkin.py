@@ -1,12 +1,12 @@
 """Wall time of the Galerkin solver on the paper's Fig. 6 case, against a naive baseline.
 
 The baseline is what the issue names: scipy's Radau on the first-order system with the
-mass matrix inverted at every right-hand-side call. It runs on a shorter window (it
-takes about a minute for the full run) and the ratio is taken on the same window in the
-same process, so machine load affects both alike.
+mass matrix inverted at every right-hand-side and Jacobian call. By default both run the
+full 160 s (the baseline takes about a minute; --baseline-window shortens it), and the
+ratio is taken in the same process, so machine load affects both alike.
 
     python benchmarks/bench_galerkin.py            # medians of 5 runs
-    python benchmarks/bench_galerkin.py --repeat 3 --baseline-window 160
+    python benchmarks/bench_galerkin.py --repeat 3 --baseline-window 20
 """
 
 from __future__ import annotations
@@ -82,7 +82,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5, help="runs per case (median)")
     parser.add_argument(
-        "--baseline-window", type=float, default=20.0, help="simulated s of the baseline run"
+        "--baseline-window",
+        type=float,
+        default=160.0,
+        help="simulated s of the baseline run (about 60 s of wall time for the full 160 s)",
     )
     args = parser.parse_args()
     paper = load_scenario("paper-fig6")
