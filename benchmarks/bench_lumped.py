@@ -26,17 +26,17 @@ from scipy.signal import butter, filtfilt
 import lumped
 from hoistcore.scenario import load_scenario
 from lumped.exudyn_backend import ExudynBackend
+from validate.metrics import correlation, lowpass, rel_l2, rigid_body_part
 
 #: low-pass cut-off for the dynamic acceleration, Hz (release ripple is v / dx = 10 Hz)
 LOWPASS_HZ = 3.0
 
 
 def dynamic_acceleration(scenario, history):
-    """ac minus the rigid-body part, low-passed, on t > 1 s."""
+    """ac minus the rigid-body part, low-passed as the validation does, on t > 1 s."""
     t = history.t
-    rigid = sum(scenario.rope_kinematics(i, t).acceleration for i in range(2)) / 2
-    b, a = butter(4, LOWPASS_HZ / (0.5 / (t[1] - t[0])))
-    return filtfilt(b, a, history["ac"] - rigid)[t > 1.0]
+    dynamic = history["ac"] - rigid_body_part(scenario, t)["ac"]
+    return lowpass(dynamic, t[1] - t[0], LOWPASS_HZ)[t > 1.0]
 
 
 def agreement(scenario, run, reference) -> dict[str, tuple[float, float]]:
@@ -47,7 +47,7 @@ def agreement(scenario, run, reference) -> dict[str, tuple[float, float]]:
             a, b = dynamic_acceleration(scenario, run), dynamic_acceleration(scenario, reference)
         else:
             a, b = run[name], reference[name]
-        out[name] = (np.linalg.norm(a - b) / np.linalg.norm(b), np.corrcoef(a, b)[0, 1])
+        out[name] = (rel_l2(b, a), correlation(b, a))
     return out
 
 

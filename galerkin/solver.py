@@ -227,8 +227,8 @@ def natural_frequencies(
     length : float
         Length of both ropes, m.
     """
-    if not length > 0.0:
-        raise ScenarioError("length", f"must be positive (got {length!r})")
+    if not (np.isfinite(length) and length > 0.0):
+        raise ScenarioError("length", f"must be positive and finite (got {length!r})")
     system = ParallelRopes.from_scenario(scenario, modes=modes, basis=basis)
     lengths = np.full((2, 1), float(length))
     zeros = np.zeros((2, 1))

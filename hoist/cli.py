@@ -48,6 +48,18 @@ def _with_output(scenario: Scenario, args) -> Scenario:
 def _run_and_save(model: str, simulate: Callable, scenario: Scenario, out: Path) -> int:
     if out.suffix.lower() not in (".csv", ".tsv", ".npz"):
         raise HoistError(f"--out '{out}': must end in .csv, .tsv or .npz")
+    if scenario.output.field_points and out.suffix.lower() != ".npz":
+        raise HoistError(f"--out '{out}': the displacement field is stored only in .npz files")
+    # find out now, not after a long run, that the result cannot be written
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        existed = out.exists()
+        with out.open("a"):
+            pass
+        if not existed:
+            out.unlink()
+    except OSError as exc:
+        raise HoistError(f"--out '{out}': cannot be written ({exc.strerror})") from None
     time_step = getattr(scenario, model).time_step
     with progress_bar(scenario.t_end, f"{model} {scenario.name}", time_step) as progress:
         try:
@@ -105,8 +117,10 @@ def cmd_run_lumped(args) -> int:
 def cmd_freqs(args) -> int:
     from galerkin import natural_frequencies
 
-    scenario = load_scenario(args.scenario)
-    freqs = natural_frequencies(scenario, args.length, modes=args.modes, basis=args.basis)
+    if args.count < 1:
+        raise HoistError(f"--count: must be at least 1 (got {args.count})")
+    scenario = _apply(load_scenario(args.scenario), "galerkin", modes=args.modes, basis=args.basis)
+    freqs = natural_frequencies(scenario, args.length)
     count = args.count
     if args.json:
         print(

@@ -7,6 +7,7 @@ can be compared column by column.
 from __future__ import annotations
 
 import json
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
@@ -94,26 +95,40 @@ class TimeHistory:
         path = Path(path)
         if not path.is_file():
             raise HoistError(f"result file '{path}': not found")
-        suffix = path.suffix.lower()
-        if suffix == ".npz":
-            with np.load(path) as data:
-                meta = json.loads(str(data["meta"])) if "meta" in data else {}
-                arrays = {k: data[k] for k in data.files if k != "meta"}
-            fields_ = {k[6:]: v for k, v in arrays.items() if k.startswith("field:")}
-            columns = {k: v for k, v in arrays.items() if not k.startswith("field:")}
-        elif suffix in (".csv", ".tsv"):
-            sep = "," if suffix == ".csv" else "\t"
-            with path.open() as fh:
-                names = [n.strip() for n in fh.readline().strip().split(sep)]
-            data = np.loadtxt(path, delimiter=sep, skiprows=1, ndmin=2)
-            columns = {n: data[:, i] for i, n in enumerate(names)}
-            sidecar = Path(f"{path}.json")
-            meta = json.loads(sidecar.read_text()) if sidecar.is_file() else {}
-            fields_ = {}
-        else:
-            raise HoistError(f"result file '{path}': must end in .csv, .tsv or .npz")
+        try:
+            columns, meta, fields_ = _read(path)
+        except (OSError, ValueError, IndexError, KeyError) as exc:
+            # a malformed file is bad input: say which file and why, not a traceback
+            raise HoistError(f"result file '{path}': cannot be read ({exc})") from None
         missing = [n for n in REQUIRED if n not in columns]
         if missing:
             raise HoistError(f"result file '{path}': missing columns {', '.join(missing)}")
         t = columns.pop("t")
         return cls(t=t, channels=columns, meta=meta, fields=fields_)
+
+
+def _read(path: Path) -> tuple[dict[str, np.ndarray], dict[str, Any], dict[str, np.ndarray]]:
+    """Columns, metadata and fields of a result file (see :meth:`TimeHistory.load`)."""
+    suffix = path.suffix.lower()
+    if suffix == ".npz":
+        with np.load(path, allow_pickle=False) as data:
+            meta = json.loads(str(data["meta"])) if "meta" in data else {}
+            arrays = {k: data[k] for k in data.files if k != "meta"}
+        fields_ = {k[6:]: v for k, v in arrays.items() if k.startswith("field:")}
+        columns = {k: v for k, v in arrays.items() if not k.startswith("field:")}
+        return columns, meta, fields_
+    if suffix not in (".csv", ".tsv"):
+        raise HoistError(f"result file '{path}': must end in .csv, .tsv or .npz")
+    sep = "," if suffix == ".csv" else "\t"
+    with path.open() as fh:
+        names = [n.strip() for n in fh.readline().strip().split(sep)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # an empty table is reported below
+        data = np.loadtxt(path, delimiter=sep, skiprows=1, ndmin=2)
+    if data.shape[0] == 0:
+        raise ValueError("no data rows")
+    if data.shape[1] != len(names):
+        raise ValueError(f"{len(names)} header names but {data.shape[1]} data columns")
+    sidecar = Path(f"{path}.json")
+    meta = json.loads(sidecar.read_text()) if sidecar.is_file() else {}
+    return {n: data[:, i] for i, n in enumerate(names)}, meta, {}

@@ -43,6 +43,9 @@ METRICS = (
     "dominant_frequency_diff",
 )
 CHANNELS = ("u1", "u2", "uc", "ac", "T1", "T2")
+#: Galerkin trial functions per rope beyond which the dense matrices cost more memory
+#: and time than any study needs
+MAX_MODES = 400
 
 
 def _number(key: str, value: float) -> None:
@@ -243,6 +246,12 @@ class GalerkinSettings:
             raise ScenarioError(
                 "galerkin.modes", f"must be a positive integer (got {self.modes!r})"
             )
+        if self.modes > MAX_MODES:
+            raise ScenarioError(
+                "galerkin.modes",
+                f"at most {MAX_MODES} per rope (got {self.modes}); the enriched basis is "
+                "converged at 5",
+            )
         _choice("galerkin.basis", self.basis, ("paper", "enriched"))
         _choice("galerkin.damping_model", self.damping_model, ("paper", "material"))
         _positive("galerkin.time_step", self.time_step)
@@ -299,6 +308,10 @@ class Output:
         _positive("output.dt", self.dt)
         if self.t_end is not None:
             _positive("output.t_end", self.t_end)
+            if self.t_end < self.dt:
+                raise ScenarioError(
+                    "output.t_end", f"must be at least one sample interval dt = {self.dt:g} s"
+                )
         if (
             isinstance(self.field_points, bool)
             or not isinstance(self.field_points, numbers.Integral)

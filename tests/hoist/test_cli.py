@@ -68,6 +68,13 @@ def test_scenario_prints_loadable_toml(tmp_path, capsys):
         (["run", "galerkin", "paper-fig6", "--out", "x.txt"], "--out"),
         (["run", "galerkin", "paper-fig6", "--dt", "-1", "--out", "x.csv"], "output.dt"),
         (["freqs", "paper-fig6", "--length", "0"], "length"),
+        (["freqs", "paper-fig6", "--length", "inf"], "length"),
+        (["freqs", "paper-fig6", "--length", "9", "--modes", "-3"], "galerkin.modes"),
+        (["freqs", "paper-fig6", "--length", "9", "--modes", "100000"], "galerkin.modes"),
+        (["freqs", "paper-fig6", "--length", "9", "--count", "0"], "--count"),
+        (["run", "galerkin", "paper-fig6", "--out", "/proc/x/r.csv"], "cannot be written"),
+        (["run", "galerkin", "paper-fig6", "--field-points", "3", "--out", "x.csv"], ".npz"),
+        (["run", "galerkin", "paper-fig6", "--t-end", "0.001", "--out", "x.csv"], "output.t_end"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(args, key, capsys, tmp_path, monkeypatch):
@@ -84,3 +91,31 @@ def test_installed_entry_point_has_help():
             [sys.executable, "-m", "hoist", *sub, "--help"], capture_output=True, text=True
         )
         assert done.returncode == 0 and "usage:" in done.stdout
+
+
+@pytest.mark.parametrize(
+    "name, text",
+    [
+        ("cell.csv", "t,u1,u2,uc,ac,T1,T2\n0,abc,0,0,0,0,0\n"),
+        ("empty.csv", "t,u1,u2,uc,ac,T1,T2\n"),
+        ("ragged.csv", "t,u1,u2,uc,ac,T1,T2\n0,0,0,0,0,0,0,0\n"),
+        ("fake.npz", "not a zip file"),
+    ],
+)
+def test_malformed_result_files_are_bad_input(tmp_path, name, text):
+    """A stored result that cannot be parsed is the user's input: one line naming the
+    file, exit 2, never a parser traceback."""
+    from hoistcore.errors import HoistError
+
+    path = tmp_path / name
+    path.write_text(text)
+    with pytest.raises(HoistError, match=name):
+        TimeHistory.load(path)
+
+
+def test_a_failed_write_check_leaves_no_file(tmp_path):
+    """Checking that --out is writable must not leave an empty result behind when the
+    run is then refused."""
+    out = tmp_path / "r.csv"
+    assert main(["run", "galerkin", "paper-fig6", "--time-step", "0.003", "--out", str(out)]) == 2
+    assert not out.exists()
