@@ -99,13 +99,15 @@ def test_paper_window_against_tightly_converged_run(paper):
 
 
 def test_paper_basis_overestimates_the_peaks(paper):
-    """The notes' finding on Fig. 6 (first 60 s here): the sine basis stiffens the
-    end-mass mode and misses the converged history by several per cent."""
-    window = paper.replace("output", t_end=60.0)
-    sines = simulate(window)
-    converged = simulate(window.replace("galerkin", basis="enriched", damping_model="material"))
-    error = rel_l2(sines["u1"], converged["u1"])
-    assert 0.01 < error < 0.2
+    """The notes' finding on the whole Fig. 6 run: the sine basis stiffens the end-mass
+    mode (first frequency 0.7 % high at n = 10), which accumulates phase over 160 s, so
+    the paper's n = 10 misses the converged history by about 14 % and overestimates both
+    resonance peaks (|u1| 0.334 against 0.331 m, |u2| 0.370 against 0.356 m)."""
+    sines = simulate(paper)
+    converged = simulate(paper.replace("galerkin", basis="enriched", damping_model="material"))
+    for channel in ("u1", "u2"):
+        assert 0.10 < rel_l2(sines[channel], converged[channel]) < 0.20, channel
+        assert np.abs(sines[channel]).max() > 1.005 * np.abs(converged[channel]).max(), channel
 
 
 def test_conveyance_channels_follow_from_the_rope_ends(paper):
