@@ -13,7 +13,7 @@ import sys
 import time
 from pathlib import Path
 
-from hoistcore.errors import SimulationError
+from hoistcore.errors import HoistError, SimulationError
 from hoistcore.results import TimeHistory
 from hoistcore.scenario import load_scenario
 
@@ -66,7 +66,8 @@ def register(subparsers) -> None:
         help="run a list of validation cases (ci or full tier)",
         description=(
             "Run every case of a suite file and print one line per case. Exit 0 when every "
-            "case gives its expected verdict (negative controls must fail), else 1."
+            "case gives its expected verdict (negative controls must fail; a crashed run "
+            "is an ERROR, never as expected), else 1."
         ),
     )
     s.add_argument("--tier", choices=("ci", "full"), default="ci", help="shipped suite to run")
@@ -80,6 +81,13 @@ def _print(lines) -> None:
     print("\n".join(lines), flush=True)
 
 
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        return a.resolve() == b.resolve() or a.samefile(b)
+    except OSError:  # a missing file is reported by TimeHistory.load
+        return False
+
+
 def validate_command(args) -> int:
     """Handler of ``hoist validate``."""
     from validate.gate import gate_lines, metric_lines
@@ -87,11 +95,17 @@ def validate_command(args) -> int:
 
     original = load_scenario(args.scenario)
     scenario = compared_scenario(original, modes=args.modes, backend=args.backend)
-    histories = {
-        model: TimeHistory.load(path)
+    stored = {
+        model: path
         for model, path in (("galerkin", args.galerkin), ("lumped", args.lumped))
         if path is not None
     }
+    if len(stored) == 2 and _same_file(args.galerkin, args.lumped):
+        raise HoistError(
+            f"--galerkin and --lumped both name '{args.galerkin}': a result compared with "
+            "itself always agrees"
+        )
+    histories = {model: TimeHistory.load(path) for model, path in stored.items()}
     started = time.perf_counter()
     try:
         v = validate_scenario(
@@ -100,6 +114,7 @@ def validate_command(args) -> int:
             perturb=args.perturb,
             convergence=args.convergence,
             as_specified=original.galerkin,
+            sources={model: str(path) for model, path in stored.items()},
         )
     except SimulationError as exc:
         print(f"FAIL: a model run failed: {exc}", file=sys.stderr)
@@ -153,7 +168,7 @@ def suite_command(args) -> int:
     for case in suite.cases:
         outcome = run_case(case, args.out, report=not args.no_report)
         outcomes.append(outcome)
-        verdict = "PASS" if outcome.passed else "FAIL"
+        verdict = outcome.verdict.upper()
         mark = "ok" if outcome.as_expected else "UNEXPECTED"
         print(
             f"{case.name:<28} {verdict} (expected {case.expect}) {mark:<10} "

@@ -26,6 +26,65 @@ MODELS = ("galerkin", "lumped")
 # --- scenario variants ---------------------------------------------------------------
 
 
+def check_settings(scenario: Scenario) -> None:
+    """Refuse ``[validate]`` values that do not fit the rest of ``scenario``.
+
+    They used to be found only after both models had run (a lost long run), a wrong
+    segment length even under the wrong key (lumped.segment_length). Checked here, not
+    when a scenario is built: a plain model run with a shorter ``output.t_end`` or
+    another ``output.dt`` than its ``[validate]`` section assumes is fine.
+
+    Raises
+    ------
+    ScenarioError
+        Naming the ``validate.*`` key: t_start not at least two output intervals before
+        the end of the run, lowpass_hz not below the Nyquist frequency 0.5 / output.dt,
+        a convergence (or compared, lumped_*) segment length that does not divide
+        motion.initial_length, or such a time step that does not divide output.dt.
+    """
+    v, dt, t_end = scenario.validate, scenario.output.dt, scenario.t_end
+    if v.t_start + 2.0 * dt > t_end * (1.0 + 1e-9):
+        raise ScenarioError(
+            "validate.t_start",
+            f"{v.t_start:g} s must lie at least two output intervals (output.dt = {dt:g} s) "
+            f"before the end of the run t_end = {t_end:g} s",
+        )
+    nyquist = 0.5 / dt
+    if not v.lowpass_hz < nyquist:
+        raise ScenarioError(
+            "validate.lowpass_hz",
+            f"{v.lowpass_hz:g} Hz must lie below the Nyquist frequency {nyquist:g} Hz "
+            f"of the output samples (0.5 / output.dt)",
+        )
+    length = scenario.motion.initial_length
+    # the compared lumped settings too: the lumped model refuses them only after the
+    # Galerkin run, and under the lumped.* key even when [validate] set them
+    dx_key = "validate.lumped_segment_length" if v.lumped_segment_length else ""
+    h_key = "validate.lumped_time_step" if v.lumped_time_step else ""
+    lengths = [(dx_key, v.lumped_segment_length)] if dx_key else []
+    steps = [(h_key, v.lumped_time_step)] if h_key else []
+    lengths += [
+        ("validate.convergence_segment_lengths", dx) for dx in v.convergence_segment_lengths
+    ]
+    steps += [("validate.convergence_time_steps", h) for h in v.convergence_time_steps]
+    for key, dx in lengths:
+        segments = length / dx
+        if segments < 1.0 - 1e-9 or abs(segments - round(segments)) > 1e-6 * segments:
+            raise ScenarioError(
+                key,
+                f"{dx:g} m must divide the initial rope length motion.initial_length = "
+                f"{length:g} m a whole number of times",
+            )
+    for key, h in steps:
+        stride = dt / h
+        if stride < 1.0 - 1e-6 or abs(stride - round(stride)) > 1e-6 * stride:
+            raise ScenarioError(
+                key,
+                f"{h:g} s must divide the output interval output.dt = {dt:g} s a whole "
+                "number of times",
+            )
+
+
 def compared_scenario(
     scenario: Scenario, modes: int | None = None, backend: str | None = None
 ) -> Scenario:
@@ -33,7 +92,9 @@ def compared_scenario(
 
     The ``[validate]`` overrides (galerkin_modes, galerkin_basis, ...) replace the
     ``[galerkin]`` and ``[lumped]`` values where set; ``modes`` and ``backend`` (from the
-    command line) replace those in turn.
+    command line) replace those in turn. The ``[validate]`` values are checked against
+    the rest of the scenario (see :func:`check_settings`), so that a bad one is refused
+    before any model runs.
     """
     v = scenario.validate
     g = {
@@ -46,7 +107,9 @@ def compared_scenario(
         "time_step": v.lumped_time_step or scenario.lumped.time_step,
         "backend": backend or scenario.lumped.backend,
     }
-    return scenario.replace("galerkin", **g).replace("lumped", **lump)
+    compared = scenario.replace("galerkin", **g).replace("lumped", **lump)
+    check_settings(compared)
+    return compared
 
 
 def perturbed(scenario: Scenario, assignments: list[str]) -> dict[str, Scenario]:
@@ -406,12 +469,52 @@ class Validation:
         return any(h.partial for h in self.histories.values())
 
 
+def check_stored(
+    model: str, history: TimeHistory, scenario: Scenario, source: str | None = None
+) -> None:
+    """Refuse a stored ``model`` result that does not belong to ``scenario``.
+
+    Its ``meta["model"]`` and ``meta["scenario"]`` (where present) must name ``model``
+    and ``scenario.name``, it must not be partial, and its samples must cover the
+    comparison window from ``[validate] t_start`` to ``scenario.t_end`` to within one
+    output interval (a shorter result used to be compared on the overlap only).
+
+    Raises
+    ------
+    HoistError
+        Naming ``source`` (the file) and the reason.
+    """
+    what = f"{model} result" + (f" '{source}'" if source else "")
+    meta = history.meta
+    stored_model = meta.get("model")
+    if stored_model is not None and str(stored_model) != model:
+        raise HoistError(f"{what}: it is a {stored_model} result (meta model = {stored_model!r})")
+    stored_scenario = meta.get("scenario")
+    if stored_scenario is not None and str(stored_scenario) != scenario.name:
+        raise HoistError(
+            f"{what}: it belongs to scenario {stored_scenario!r}, not {scenario.name!r}"
+        )
+    if history.partial:
+        reason = meta.get("stop_reason", "stopped early")
+        raise HoistError(f"{what}: the run is partial ({reason})")
+    t = np.asarray(history.t, dtype=float)
+    start, end, dt = scenario.validate.t_start, scenario.t_end, scenario.output.dt
+    slack = dt * (1.0 + 1e-6)
+    if t.size < 2 or t[0] > start + slack or t[-1] < end - slack:
+        span = f"{t[0]:g} to {t[-1]:g} s" if t.size else "no samples"
+        raise HoistError(
+            f"{what}: covers {span}, but the comparison needs {start:g} to {end:g} s "
+            f"(validate.t_start to the end of the run, within output.dt = {dt:g} s)"
+        )
+
+
 def validate_scenario(
     scenario: Scenario,
     histories: dict[str, TimeHistory] | None = None,
     perturb: list[str] | None = None,
     convergence: bool | None = None,
     as_specified: GalerkinSettings | None = None,
+    sources: dict[str, str] | None = None,
 ) -> Validation:
     """Run (or reuse) both models on ``scenario``, compare them and check the gates.
 
@@ -428,6 +531,8 @@ def validate_scenario(
     as_specified : GalerkinSettings, optional
         The file's own ``[galerkin]`` settings, reported in the study beside the
         compared ones (see :func:`convergence_study`).
+    sources : dict of str to str, optional
+        Where each of ``histories`` came from (file names), for the error messages.
 
     A scenario without ``[[validate.gate]]`` entries is checked against the symmetric
     defaults of :func:`validate.gate.default_gates`.
@@ -435,13 +540,28 @@ def validate_scenario(
     Raises
     ------
     HoistError
-        If a perturbation is invalid or the results do not overlap.
+        If a perturbation is invalid or changes a model whose result is given, if a
+        given result does not fit (see :func:`check_stored`) or the results do not
+        overlap.
     """
+    check_settings(scenario)
     gates, gate_source = gates_for(scenario)
     scenario = scenario.replace("validate", gates=gates)
     perturb = list(perturb or [])
     per_model = perturbed(scenario, perturb)
     results = dict(histories or {})
+    sources = dict(sources or {})
+    # refuse stored results and perturbations that do not fit before any model runs
+    for model, history in results.items():
+        check_stored(model, history, scenario, sources.get(model))
+    for text in perturb:
+        model = text.partition(":")[0]
+        if model in results:
+            raise ScenarioError(
+                "--perturb",
+                f"'{text}' changes the {model} model, but its result is a stored file "
+                f"({sources.get(model, 'given')}); the perturbation would be ignored",
+            )
     for model in MODELS:
         if model not in results:
             results[model] = run_model(model, per_model[model])

@@ -85,26 +85,50 @@ def load_suite(path: Path) -> Suite:
     unknown = set(data) - {"description", "case"}
     if unknown:
         raise ScenarioError(f"suite.{sorted(unknown)[0]}", "unknown key")
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        raise ScenarioError("suite.description", f"must be a string (got {description!r})")
+    raw_cases = data.get("case", [])
+    if not isinstance(raw_cases, list):
+        raise ScenarioError("suite.case", "must be a list of [[case]] tables")
     cases = []
-    for i, raw in enumerate(data.get("case", [])):
+    for i, raw in enumerate(raw_cases):
         key = f"suite.case[{i}]"
-        if not isinstance(raw, dict) or not {"name", "scenario"} <= set(raw):
+        if not isinstance(raw, dict):
+            raise ScenarioError(key, f"must be a [[case]] table (got {raw!r})")
+        if not {"name", "scenario"} <= set(raw):
             raise ScenarioError(key, "each [[case]] needs name and scenario")
         extra = set(raw) - {"name", "scenario", "expect", "convergence", "perturb"}
         if extra:
             raise ScenarioError(f"{key}.{sorted(extra)[0]}", "unknown key")
+        for name in ("name", "scenario", "expect"):
+            if name in raw and not isinstance(raw[name], str):
+                raise ScenarioError(f"{key}.{name}", f"must be a string (got {raw[name]!r})")
+        if not raw["name"]:
+            raise ScenarioError(f"{key}.name", "must not be empty (it names the folder)")
         expect = raw.get("expect", "pass")
         if expect not in ("pass", "fail"):
             raise ScenarioError(f"{key}.expect", f"must be 'pass' or 'fail' (got {expect!r})")
-        spec = str(raw["scenario"])
+        convergence = raw.get("convergence")
+        if convergence is not None and not isinstance(convergence, bool):
+            raise ScenarioError(
+                f"{key}.convergence", f"must be true or false (got {convergence!r})"
+            )
+        perturb = raw.get("perturb", [])
+        if not isinstance(perturb, list) or not all(isinstance(p, str) for p in perturb):
+            raise ScenarioError(
+                f"{key}.perturb",
+                f"must be a list of strings such as ['lumped:rope.density=8.5'] (got {perturb!r})",
+            )
+        spec = raw["scenario"]
         local = path.parent / spec
         cases.append(
             Case(
-                name=str(raw["name"]),
+                name=raw["name"],
                 scenario=str(local) if local.is_file() else spec,
                 expect=expect,
-                convergence=raw.get("convergence"),
-                perturb=tuple(raw.get("perturb", ())),
+                convergence=convergence,
+                perturb=tuple(perturb),
             )
         )
     if not cases:
@@ -112,11 +136,12 @@ def load_suite(path: Path) -> Suite:
     names = [c.name for c in cases]
     if len(set(names)) != len(names):
         raise ScenarioError("suite.case", "case names must be unique (they name folders)")
-    from validate.runner import perturbed
+    from validate.runner import compared_scenario, perturbed
 
-    for case in cases:  # fail on a bad scenario or perturbation before the runs, not after
-        perturbed(load_scenario(case.scenario), list(case.perturb))
-    return Suite(path, str(data.get("description", "")), tuple(cases))
+    # fail on a bad scenario, [validate] value or perturbation before the runs, not after
+    for case in cases:
+        perturbed(compared_scenario(load_scenario(case.scenario)), list(case.perturb))
+    return Suite(path, description, tuple(cases))
 
 
 @dataclass(frozen=True)
@@ -127,21 +152,34 @@ class CaseOutcome:
     ----------
     case : Case
     passed : bool
-        The check's own verdict (gates and convergence).
+        The check's own verdict (gates and convergence); False on an error.
     wall_time_s : float
         Time for the whole case including reports, s.
     summary : str
         Headline numbers (u1/u2 relative L2 and correlation) or the error.
+    error : bool
+        The check could not be made: a model run crashed (SimulationError) or a result
+        is partial. Never "as expected", not even for a negative control.
     """
 
     case: Case
     passed: bool
     wall_time_s: float
     summary: str
+    error: bool = False
+
+    @property
+    def verdict(self) -> str:
+        """The case's verdict: pass, fail, or error when the check could not be made
+        (a run crashed or stopped early)."""
+        if self.error:
+            return "error"
+        return "pass" if self.passed else "fail"
 
     @property
     def as_expected(self) -> bool:
-        return self.passed == (self.case.expect == "pass")
+        """The verdict the case expects; an error never is (a crash is no caught fault)."""
+        return not self.error and self.passed == (self.case.expect == "pass")
 
 
 def write_summary(outcomes: list[CaseOutcome], path: Path) -> Path:
@@ -154,12 +192,11 @@ def write_summary(outcomes: list[CaseOutcome], path: Path) -> Path:
         writer = csv.writer(fh)
         writer.writerow(["case", "expect", "verdict", "as_expected", "wall_time_s", "summary"])
         for o in outcomes:
-            verdict = "pass" if o.passed else "fail"
             writer.writerow(
                 [
                     o.case.name,
                     o.case.expect,
-                    verdict,
+                    o.verdict,
                     int(o.as_expected),
                     f"{o.wall_time_s:.1f}",
                     o.summary,
@@ -183,8 +220,12 @@ def run_case(case: Case, out: Path, report: bool = True) -> CaseOutcome:
             convergence=case.convergence,
             as_specified=original.galerkin,
         )
-    except SimulationError as exc:  # a diverging solver is a failed check, not bad input
-        return CaseOutcome(case, False, time.perf_counter() - start, f"run failed: {exc}")
+    except SimulationError as exc:
+        # a diverging solver is neither bad input nor a failed check: a negative control
+        # that crashes has not shown that the gates catch its error
+        return CaseOutcome(
+            case, False, time.perf_counter() - start, f"run failed: {exc}", error=True
+        )
     write_results(v, folder)
     if report:
         from validate.report import write_report
@@ -195,4 +236,8 @@ def run_case(case: Case, out: Path, report: bool = True) -> CaseOutcome:
         f"{ch} rel_l2 {c.value(ch, 'rel_l2'):.4f} corr {c.value(ch, 'correlation'):.5f}"
         for ch in ("u1", "u2")
     )
-    return CaseOutcome(case, v.passed and not v.partial, time.perf_counter() - start, summary)
+    if v.partial:
+        summary = f"a result is partial (the run stopped early); {summary}"
+    return CaseOutcome(
+        case, v.passed and not v.partial, time.perf_counter() - start, summary, error=v.partial
+    )
