@@ -53,7 +53,10 @@ def simulate(
         Channels u1, u2, uc (m, dynamic displacement, downward positive), ac (m/s^2,
         total conveyance acceleration, downward positive), T1, T2 (N, rope tension at
         the lever), lever_angle (rad), released1, released2, Ttop1, Ttop2 (N, tension
-        of the top bushing at the sheave) on ``scenario.times()``.
+        of the top bushing at the sheave) on ``scenario.times()``. Each sample is the
+        state solved at t_k, before the releases due at t_k: released1/2 count the
+        segments of the chain that state belongs to (a segment released at t_k counts
+        from the next step on), and Ttop is that chain's top bushing.
         After Ctrl-C, the samples computed so far with ``meta["partial"] = True`` and
         ``meta["stop_reason"] = "interrupted"``.
 

@@ -219,10 +219,15 @@ class ExudynBackend:
 
 
 class _StepControl:
-    """Pre-step callback: releases segments, samples outputs, drives the top bushings.
+    """Pre-step callback: samples outputs, releases segments, drives the top bushings.
 
     Exudyn calls it with t = t_(k+1), the end of the step about to be taken, while the
-    system state is still that of t_k.
+    system state is still that of t_k. The sample comes first: a release due at t_k only
+    sets up the start of the step to t_(k+1). Sampled after it, the top bushing would
+    be the new one, whose stretch was just set to its static value (its tension read
+    exactly the pre-strain, or 0 without pre-strain, at every sample on a release), and
+    the released count would not be that of the chain that produced the rest of the
+    sample.
     """
 
     def __init__(self, mbs, exu, model: ChainModel, ropes, record, progress, interrupt):
@@ -254,9 +259,9 @@ class _StepControl:
         k = int(round(t / self.h)) - 1
         self.time = k * self.h
         try:
-            self._release_due(k)
             if k % self.model.output_stride == 0 and not self._sample(k):
                 return False
+            self._release_due(k)
             for i in range(2):
                 self._drive(i, k + 1)
             self.record.steps = k
@@ -285,12 +290,17 @@ class _StepControl:
             return
         k = self.model.steps
         self.record.steps = k
-        self._release_due(k)
         if self._sample(k) and self.progress is not None:
             self.progress(float(self.model.step_times[k]))
 
     def _sample(self, k: int) -> bool:
-        """Record the rope ends at t_k in the fixed frame; False if the state is not finite."""
+        """Record the state the solver reached at t_k, in the fixed frame.
+
+        Taken before the releases due at t_k, so every channel describes the same
+        solved state: the end depths and accelerations, the released count of the
+        chain that produced them, and the top bushing that the step to t_k integrated.
+        Returns False if the state is not finite.
+        """
         data = self.mbs.systemData
         q = data.GetODE2Coordinates()
         v = data.GetODE2Coordinates_t()

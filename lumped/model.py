@@ -108,7 +108,8 @@ class RopeChain:
         """Release time of every segment on a time grid, s (NaN: never released).
 
         A segment is released at the first grid time at which l_i(t) >= (c - 1) dx;
-        segments hanging at t = 0 get 0.
+        segments hanging at t = 0 get 0. A release at t_k sets up the step from t_k,
+        so it first shows in the state (and the samples) of t_k + h.
         """
         ever = np.maximum.accumulate(length)
         index = np.searchsorted(ever, self.release_length, side="left")

@@ -259,24 +259,77 @@ def test_free_vibration_frequencies_match_eigen_solution(tmp_path):
 
 @pytest.mark.exudyn
 def test_releases_follow_the_schedule():
-    """With one sample per step, the released count must equal the schedule's count at
-    every sample and each release must happen at the step the schedule names. Late or
-    early releases change the hanging mass and stiffness and add tension steps."""
+    """With one sample per step, each release must happen at the step the schedule
+    names. A sample is the state solved at t_k, before the releases due at t_k, so the
+    count it reports is the schedule's count one step earlier and a segment released at
+    t_k first counts at t_(k+1). Late or early releases change the hanging mass and
+    stiffness and add tension steps."""
     pytest.importorskip("exudyn")
     scenario = short_trip(initial_length=10.0, travel=20.0, time_step=0.002)
     scenario = scenario.replace("output", dt=0.002)
     result = lumped.simulate(scenario)
     model = build_model(scenario)
+    h = model.time_step
     for i, name in enumerate(("released1", "released2")):
         chain = model.ropes[i]
         reached = np.maximum.accumulate(model.pay_out[i])
-        expected = chain.released_count(reached)
+        before = np.concatenate((reached[:1], reached[:-1]))
+        expected = chain.released_count(before)
         np.testing.assert_array_equal(result[name], expected)
         schedule = chain.release_times(model.step_times, model.pay_out[i])
         first = expected[0]
         for c in range(first, int(expected[-1])):
             seen = result.t[np.argmax(result[name] > c)]
-            assert seen == pytest.approx(schedule[c], abs=1e-12), f"segment {c + 1}"
+            assert seen - h == pytest.approx(schedule[c], abs=1e-12), f"segment {c + 1}"
+
+
+@pytest.mark.exudyn
+def test_top_tension_is_smooth_across_releases():
+    """Ttop minus the hanging weight (M/2 + m released) g, during a 5 m/s cruise: at
+    each output sample on which a release falls, it must lie within
+    0.25 |mean of its two neighbours| + m g of that mean.
+
+    Sampled after the release, the new top bushing read exactly its pre-strain (the
+    difference was 0 while its neighbours carried the dynamic tension D of a few kN):
+    a spike of 100 % of D at every release on a sample. Physically, the release sample
+    itself is the state solved with the old top bushing; only its later neighbour feels
+    the release. Pre-strain balances the static part, so the new top segment is kicked
+    by D alone, and the Kelvin-Voigt bushing pair takes it up at once by half and the
+    rest with the time constant mu = 10 ms: one 10 ms sample later it lacks at most
+    about D e^(-1) / 2 = 0.18 D (one segment; the chain shares it), 0.09 D on the
+    mean. The curvature of the dynamic tension, dominated by the conveyance mode
+    (about 4 Hz on 20 to 45 m of rope), adds (omega dt)^2 / 2 = 0.03 D. Measured:
+    at most 0.12 |mean|, 164 N. The m g floor (one segment weight, 124 N, the step
+    of the hanging weight at a release) covers samples where D passes through zero.
+    """
+    pytest.importorskip("exudyn")
+    speed = 5.0
+    scenario = short_trip(travel=45.0).replace("motion", max_speed=speed, acceleration=1.0)
+    scenario = scenario.replace("output", t_end=scenario.motion.travel / speed)
+    result = lumped.simulate(scenario)
+    model = build_model(scenario)
+    stride = model.output_stride
+    cruise = np.isclose(scenario.motion.profile(result.t).velocity, speed)
+    cruise &= result.t >= result.t[cruise][0] + 0.5  # after the jolt of the ramp's end
+    g = scenario.gravity
+    for i, chain in enumerate(model.ropes):
+        released = result[f"released{i + 1}"]
+        hanging = (0.5 * scenario.suspended_mass + chain.segment_mass * released) * g
+        dynamic = result[f"Ttop{i + 1}"] - hanging
+        schedule = chain.release_times(model.step_times, model.pay_out[i])
+        steps = np.round(schedule[np.isfinite(schedule)] / model.time_step).astype(int)
+        samples = steps[steps % stride == 0] // stride
+        samples = samples[(samples > 0) & (samples < len(result.t) - 1)]
+        samples = samples[cruise[samples]]
+        mean = 0.5 * (dynamic[samples - 1] + dynamic[samples + 1])
+        assert len(samples) >= 5 and np.abs(mean).max() > 1e3  # the test has teeth
+        spike = np.abs(dynamic[samples] - mean)
+        limit = 0.25 * np.abs(mean) + chain.segment_mass * g
+        bad = spike > limit
+        assert not bad.any(), (
+            f"rope {i + 1}: Ttop at releases t = {result.t[samples][bad]} s off its "
+            f"neighbours by {spike[bad]} N (limit {limit[bad]} N)"
+        )
 
 
 @pytest.mark.exudyn
