@@ -13,7 +13,7 @@ from threadpoolctl import threadpool_limits
 from galerkin.model import ParallelRopes
 from hoistcore.errors import ScenarioError, SimulationError
 from hoistcore.results import Progress, TimeHistory
-from hoistcore.scenario import Scenario
+from hoistcore.scenario import Scenario, whole_multiple
 
 #: Spectral radius at infinite step of the generalized-alpha scheme. Below 1 so the
 #: stiff, heavily damped short-rope modes (decay rates up to ~1e9 1/s) are damped out
@@ -77,9 +77,8 @@ class GeneralizedAlpha:
 def _step_count(scenario: Scenario) -> tuple[int, int]:
     """(integrator steps per output sample, number of output samples - 1)."""
     h, dt = scenario.galerkin.time_step, scenario.output.dt
-    ratio = dt / h
-    per_sample = int(round(ratio))
-    if per_sample < 1 or abs(ratio - per_sample) > 1e-9 * ratio:
+    per_sample = whole_multiple(dt, h)
+    if per_sample is None:
         raise ScenarioError(
             "galerkin.time_step",
             f"must divide output.dt = {dt:g} s into a whole number of steps (got {h:g} s)",

@@ -57,6 +57,20 @@ def _number(key: str, value: float) -> None:
         raise ScenarioError(key, f"must be finite (got {value!r})")
 
 
+def whole_multiple(whole: float, part: float) -> int | None:
+    """How many times ``part`` fits in ``whole`` when that is a whole number >= 1, else None.
+
+    Used wherever a step or a segment must tile an interval or a length exactly (an
+    integrator step the output interval, a segment the initial rope length); the
+    relative tolerance 1e-6 absorbs decimal-to-binary rounding such as 0.01 / 0.002.
+    """
+    ratio = whole / part
+    count = round(ratio)
+    if count < 1 or abs(ratio - count) > 1e-6 * ratio:
+        return None
+    return int(count)
+
+
 def _positive(key: str, value: float) -> None:
     _number(key, value)
     if not value > 0.0:

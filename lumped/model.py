@@ -30,7 +30,7 @@ from functools import cached_property
 import numpy as np
 
 from hoistcore.errors import ScenarioError
-from hoistcore.scenario import Scenario
+from hoistcore.scenario import Scenario, whole_multiple
 
 #: relative tolerance when checking that the time step divides the output interval
 _GRID_TOLERANCE = 1e-6
@@ -218,8 +218,7 @@ def _check_settings(scenario: Scenario) -> None:
     settings = scenario.lumped
     dx, h, dt = settings.segment_length, settings.time_step, scenario.output.dt
     shortest = scenario.motion.initial_length
-    segments = shortest / dx
-    if segments < 1.0 - 1e-9 or abs(segments - round(segments)) > 1e-6 * segments:
+    if whole_multiple(shortest, dx) is None:
         raise ScenarioError(
             "lumped.segment_length",
             f"{dx:g} m must divide the initial rope length {shortest:g} m a whole number of "
@@ -236,8 +235,7 @@ def _check_settings(scenario: Scenario) -> None:
             "lumped.time_step",
             f"{h:g} s is larger than the output interval output.dt = {dt:g} s",
         )
-    stride = dt / h
-    if abs(stride - round(stride)) > _GRID_TOLERANCE * stride:
+    if whole_multiple(dt, h) is None:
         raise ScenarioError(
             "lumped.time_step",
             f"{h:g} s must divide the output interval output.dt = {dt:g} s a whole number "

@@ -16,7 +16,7 @@ import numpy as np
 from hoistcore.errors import HoistError, ScenarioError
 from hoistcore.progress import progress_bar
 from hoistcore.results import TimeHistory
-from hoistcore.scenario import GalerkinSettings, Scenario, scenario_from_dict
+from hoistcore.scenario import GalerkinSettings, Scenario, scenario_from_dict, whole_multiple
 from validate.gate import GateResult, check, gates_for
 from validate.metrics import Comparison, compare, compare_pair
 
@@ -29,10 +29,9 @@ MODELS = ("galerkin", "lumped")
 def check_settings(scenario: Scenario) -> None:
     """Refuse ``[validate]`` values that do not fit the rest of ``scenario``.
 
-    They used to be found only after both models had run (a lost long run), a wrong
-    segment length even under the wrong key (lumped.segment_length). Checked here, not
-    when a scenario is built: a plain model run with a shorter ``output.t_end`` or
-    another ``output.dt`` than its ``[validate]`` section assumes is fine.
+    Checked before any model runs (a long run is not lost to a bad value), but not when
+    a scenario is built: a plain model run with a shorter ``output.t_end`` or another
+    ``output.dt`` than its ``[validate]`` section assumes is fine.
 
     Raises
     ------
@@ -68,16 +67,14 @@ def check_settings(scenario: Scenario) -> None:
     ]
     steps += [("validate.convergence_time_steps", h) for h in v.convergence_time_steps]
     for key, dx in lengths:
-        segments = length / dx
-        if segments < 1.0 - 1e-9 or abs(segments - round(segments)) > 1e-6 * segments:
+        if whole_multiple(length, dx) is None:
             raise ScenarioError(
                 key,
                 f"{dx:g} m must divide the initial rope length motion.initial_length = "
                 f"{length:g} m a whole number of times",
             )
     for key, h in steps:
-        stride = dt / h
-        if stride < 1.0 - 1e-6 or abs(stride - round(stride)) > 1e-6 * stride:
+        if whole_multiple(dt, h) is None:
             raise ScenarioError(
                 key,
                 f"{h:g} s must divide the output interval output.dt = {dt:g} s a whole "
