@@ -500,8 +500,8 @@ class Scenario:
         return self.conveyance.mass + self.lever.mass
 
     def times(self) -> np.ndarray:
-        """The output grid 0, dt, ..., t_end, s."""
-        n = int(round(self.t_end / self.output.dt))
+        """The output grid 0, dt, ..., t_end, s (the last sample not past t_end)."""
+        n = int(np.floor(self.t_end / self.output.dt * (1.0 + 1e-9)))
         return np.arange(n + 1) * self.output.dt
 
     def rope_kinematics(self, rope: int, t) -> Kinematics:

@@ -93,6 +93,8 @@ def validate_command(args) -> int:
     from validate.gate import gate_lines, metric_lines
     from validate.runner import compared_scenario, validate_scenario, write_results
 
+    if args.report is not None and args.report.suffix.lower() != ".pdf":
+        raise HoistError(f"--report '{args.report}': must end in .pdf (PNG pages go beside it)")
     original = load_scenario(args.scenario)
     scenario = compared_scenario(original, modes=args.modes, backend=args.backend)
     stored = {
