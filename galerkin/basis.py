@@ -51,6 +51,8 @@ class BasisIntegrals:
     strong2 : int phi_j phi_k''  (paper's strong-form damping)
     strong3 : int xi phi_j phi_k'''  (paper's strong-form damping)
     load : int phi_j  (distributed inertial load)
+    convection_load : int (1 - xi) phi_k'  (the convection term tested with 1)
+    convection2_load : int (1 - xi)^2 phi_k''  (the same for the second derivative)
     end : phi_k(1)  (rope end value)
     """
 
@@ -63,13 +65,16 @@ class BasisIntegrals:
     strong2: np.ndarray
     strong3: np.ndarray
     load: np.ndarray
+    convection_load: np.ndarray
+    convection2_load: np.ndarray
     end: np.ndarray
     basis: str
     modes: int
 
-    def evaluate(self, xi: np.ndarray) -> np.ndarray:
-        """Trial function values at points ``xi``, shape (len(xi), modes)."""
-        return _derivatives(self.basis, self.modes, np.asarray(xi, dtype=float))[0]
+    def evaluate(self, xi: np.ndarray, derivative: int = 0) -> np.ndarray:
+        """Trial functions (or their ``derivative``-th xi-derivative, up to 3) at points
+        ``xi``, shape (len(xi), modes)."""
+        return _derivatives(self.basis, self.modes, np.asarray(xi, dtype=float))[derivative]
 
 
 def basis_integrals(basis: str, modes: int) -> BasisIntegrals:
@@ -98,6 +103,8 @@ def basis_integrals(basis: str, modes: int) -> BasisIntegrals:
         strong2=integral(one, phi, d2),
         strong3=integral(xi, phi, d3),
         load=w @ phi,
+        convection_load=(w * (1.0 - xi)) @ d1,
+        convection2_load=(w * (1.0 - xi) ** 2) @ d2,
         end=_derivatives(basis, modes, np.array([1.0]))[0, 0],
         basis=basis,
         modes=modes,

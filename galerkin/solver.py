@@ -99,7 +99,8 @@ def simulate(scenario: Scenario, progress: Progress | None = None) -> TimeHistor
     Returns
     -------
     TimeHistory
-        Channels u1, u2, uc (m), ac (m/s^2), T1, T2 (N) on ``scenario.times()``; with
+        Channels u1, u2, uc (m), ac (m/s^2), T1, T2 (N, at the rope ends), Ttop1,
+        Ttop2 (N, at the sheaves) on ``scenario.times()``; with
         ``output.field_points > 0`` also the fields ``x1``, ``x2`` (m, positions along
         each rope) and ``u1``, ``u2`` (m, displacement there), each (samples, points).
     """
@@ -124,6 +125,7 @@ def _simulate(scenario: Scenario, progress: Progress | None) -> TimeHistory:
 
     dof = 2 * system.modes
     q = np.zeros((samples + 1, dof))
+    qd = np.zeros((samples + 1, dof))
     qdd = np.zeros((samples + 1, dof))
     # state rows: displacement, velocity, pseudo-acceleration, acceleration; the run
     # starts from static equilibrium, u = u_t = 0, and the acceleration follows from the load
@@ -150,6 +152,7 @@ def _simulate(scenario: Scenario, progress: Progress | None) -> TimeHistory:
             state = guess + gain * new_acc
             if k % per_sample == 0:
                 q[k // per_sample] = state[0]
+                qd[k // per_sample] = state[1]
                 qdd[k // per_sample] = new_acc
         if not np.all(np.isfinite(state)):
             raise SimulationError(f"Galerkin solution not finite at t = {t_steps[stop - 1]:.3f} s")
@@ -170,6 +173,9 @@ def _simulate(scenario: Scenario, progress: Progress | None) -> TimeHistory:
         "T1": tension[:, 0],
         "T2": tension[:, 1],
     }
+    kinematics = (length[:, out_idx], speed[:, out_idx], accel[:, out_idx])
+    for i, top in enumerate(_sheave_tension(scenario, system, q, qd, qdd, tension, *kinematics)):
+        channels[f"Ttop{i + 1}"] = top
     fields = {}
     points = scenario.output.field_points
     if points:
@@ -192,6 +198,30 @@ def _simulate(scenario: Scenario, progress: Progress | None) -> TimeHistory:
         "partial": False,
     }
     return TimeHistory(t=t, channels=channels, meta=meta, fields=fields)
+
+
+def _sheave_tension(scenario, system, q, qd, qdd, tension, length, speed, accel):
+    """Rope tension at the sheave (x = 0) of each rope, N, at the output samples.
+
+    From the momentum balance of the whole rope: the end tension plus the rope's weight
+    less its inertia, T(0) = T(l) + rho l g - rho int_0^l (D2u/Dt2 + a) dx. Unlike the
+    series slope at x = 0, which converges like 1/n, this converges as fast as the
+    accelerations do, and it holds for either damping form.
+    """
+    b = system.integrals
+    n = system.modes
+    rho = scenario.rope.density
+    for i in range(2):
+        l, v, a = length[i], speed[i], accel[i]
+        rope = slice(i * n, (i + 1) * n)
+        # int_0^1 of the material acceleration of the rope, per unit length, m/s^2
+        relative = (
+            qdd[:, rope] @ b.load
+            + 2.0 * v / l * (qd[:, rope] @ b.convection_load)
+            + (v / l) ** 2 * (q[:, rope] @ b.convection2_load)
+            + (a / l - 2.0 * v**2 / l**2) * (q[:, rope] @ b.convection_load)
+        )
+        yield tension[:, i] + rho * l * (scenario.gravity - a - relative)
 
 
 @dataclass(frozen=True)

@@ -165,7 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
     gal = models.add_parser(
         "galerkin",
         help="the paper's moving-domain Galerkin model",
-        description="Run the Galerkin model; writes t,u1,u2,uc,ac,T1,T2 (SI units).",
+        description="Run the Galerkin model; writes t,u1,u2,uc,ac,T1,T2,Ttop1,Ttop2 (SI units).",
     )
     _scenario_arg(gal)
     gal.add_argument("--modes", type=int, metavar="N", help="trial functions per rope")

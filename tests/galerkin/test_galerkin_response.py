@@ -36,6 +36,9 @@ def test_static_hang_reports_zero(paper):
     half_weight = still.suspended_mass / 2 * still.gravity
     np.testing.assert_allclose(result["T1"], half_weight, rtol=1e-12)
     np.testing.assert_allclose(result["T2"], half_weight, rtol=1e-12)
+    # the sheave carries the rope too: 300 m of 12.6 kg/m
+    rope_weight = still.rope.density * 300.0 * still.gravity
+    np.testing.assert_allclose(result["Ttop1"], half_weight + rope_weight, rtol=1e-12)
 
 
 @pytest.mark.parametrize("basis, tolerance", [("enriched", 2e-3), ("paper", 3e-2)])
@@ -57,6 +60,11 @@ def test_quasi_static_offset_under_constant_acceleration(paper, basis, tolerance
     )
     assert result["u1"][-1] == pytest.approx(expected, rel=tolerance)
     assert result["u2"][-1] == pytest.approx(expected, rel=tolerance)
+    # at the sheave the whole suspended load decelerates with the rope: the dynamic part
+    # of the tension is -a (m/2 + rho l); its strain is the series slope at x = 0
+    load = slow.suspended_mass / 2 + slow.rope.density * length
+    dynamic = result["Ttop1"][-1] - load * slow.gravity
+    assert dynamic == pytest.approx(-accel * load, rel=tolerance)
 
 
 def test_identical_ropes_and_excitations_are_symmetric(paper):
