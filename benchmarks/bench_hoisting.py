@@ -70,16 +70,19 @@ UP_DOWN_TOLERANCE = 1.05
 def run(quick: bool) -> list[dict]:
     """Rows for ``benchmarks/run.py``: up-trip against down-trip, whole and exact top.
 
-    ``quick``: a 200 m trip, one run each; else issue 11's 600 m trip, 2 alternating runs.
+    ``quick``: a 200 m trip, one run each; else issue 11's 600 m trip, alternating runs
+    (2 of the whole chain, 5 of the exact top, whose runs take a few seconds and so vary
+    more with the load).
     """
-    travel, repeats = (200.0, 1) if quick else (600.0, 2)
+    travel = 200.0 if quick else 600.0
     up, down = trip(1.0 + travel, -travel), trip(1.0, travel)
     references = {"up": reference(up), "down": reference(down)}
     rows = []
-    for label, changes in (
-        ("whole 1 m", {}),
-        ("exact 10 m", {"segment_length": 10.0, "top_segment": "exact"}),
+    for label, changes, repeats in (
+        ("whole 1 m", {}, 2),
+        ("exact 10 m", {"segment_length": 10.0, "top_segment": "exact"}, 5),
     ):
+        repeats = 1 if quick else repeats
         runs = {"up": up.replace("lumped", **changes), "down": down.replace("lumped", **changes)}
         times = {"up": [], "down": []}
         histories = {}
@@ -92,6 +95,8 @@ def run(quick: bool) -> list[dict]:
         seconds = float(histories["up"].t[-1])
         error = {w: agreement(runs[w], histories[w], references[w])["u1"][0] for w in runs}
         ratio = cpu["up"] / cpu["down"]
+        # how much equal runs differ here: the largest over the smallest CPU time of a way
+        spread = max(max(c for _, c in t) / min(c for _, c in t) for t in times.values())
         rows.append(
             row(
                 f"Exudyn {travel:g} m up-trip against the same trip down, {label}",
@@ -104,6 +109,9 @@ def run(quick: bool) -> list[dict]:
                 target=f"up / down CPU <= {UP_DOWN_TOLERANCE:g}",
                 met=ratio <= UP_DOWN_TOLERANCE,
                 repeats=repeats,
+                reason=f"the up-trip took {ratio:.3f} times the down-trip's CPU in the medians "
+                f"of {repeats} alternating runs; equal runs of one way differed by up to "
+                f"{spread:.3f} times in the same measurement",
             )
         )
     return rows

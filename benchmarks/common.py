@@ -39,8 +39,10 @@ def row(
     target: str = "",
     met: bool | None = None,
     repeats: int = 1,
+    reason: str = "",
 ) -> dict:
-    """One benchmark row as ``run.py`` expects it (``repeats``: runs behind the medians)."""
+    """One benchmark row as ``run.py`` expects it (``repeats``: runs behind the medians;
+    ``reason``: why a missed target is missed, measured, with the best figure reached)."""
     return {
         "name": name,
         "command": command,
@@ -50,6 +52,7 @@ def row(
         "target": target,
         "met": met,
         "repeats": int(repeats),
+        "reason": reason,
     }
 
 

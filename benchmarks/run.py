@@ -14,8 +14,10 @@ returning one dict per measured case with the keys ``name`` (unique over all mod
 ``command`` (the shell command that reproduces it), ``wall_s`` and ``cpu_s`` (median wall
 and CPU time over the runs, s), ``accuracy`` (text), ``target`` (text, "" if none) and
 ``met`` (True, False, or None without a target); ``repeats`` (runs behind the medians) is
-optional. ``common.measure`` times a call and ``common.row`` builds the dict. ``quick``
-asks for short cases (the whole ``--quick`` run takes a few minutes); its table goes to
+optional. A row whose target is not met must say why in ``reason``: the measured cause and
+the best figure reached (the page lists these under "Targets not met").
+``common.measure`` times a call and ``common.row`` builds the dict. ``quick`` asks for
+short cases (the whole ``--quick`` run takes a few minutes); its table goes to
 ``reports/performance-quick.md`` unless ``--out`` says otherwise, so the committed table
 only ever holds full runs. Each module keeps its own command line for detailed studies.
 
@@ -62,6 +64,8 @@ def check_row(module: str, row: dict) -> dict:
             raise ValueError(f"{module}: row {row.get('name', '?')!r} lacks key {key!r}")
         if not isinstance(row[key], kind):
             raise ValueError(f"{module}: row {row['name']!r}: {key} = {row[key]!r} has wrong type")
+    if row["met"] is False and not str(row.get("reason", "")).strip():
+        raise ValueError(f"{module}: row {row['name']!r} misses its target and gives no reason")
     return {**row, "repeats": int(row.get("repeats", 1)), "module": module}
 
 
@@ -125,8 +129,8 @@ def run_module(name: str, quick: bool) -> list[dict]:
         traceback.print_exc()
         reason = f"FAILED: {type(error).__name__}: {error}".splitlines()[0]
         failed = {"name": f"{name} (failed)", "command": f"python benchmarks/bench_{name}.py"}
-        return [check_row(name, failed | {"wall_s": 0.0, "cpu_s": 0.0, "accuracy": reason,
-                                          "target": "", "met": False})]  # fmt: skip
+        failed |= {"wall_s": 0.0, "cpu_s": 0.0, "accuracy": reason, "target": "", "met": False}
+        return [check_row(name, failed | {"reason": reason})]
 
 
 def merge(new: dict, previous: dict | None, ran: list[str]) -> dict:
@@ -204,6 +208,10 @@ def render(table: dict, previous: dict | None = None) -> str:
             )
             + " |"
         )
+    missed = [r for r in table["rows"] if r["met"] is False]
+    if missed:
+        lines += ["", "## Targets not met", ""]
+        lines += [f"- **{r['name']}** ({r['target']}): {r['reason']}" for r in missed]
     return "\n".join(lines) + "\n"
 
 

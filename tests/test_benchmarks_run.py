@@ -68,13 +68,16 @@ def test_ratio_is_new_over_previous_per_row(bench_run):
 
 
 def test_header_names_commit_machine_and_previous(bench_run):
-    text = bench_run.render(table([fake_row("a", "x", 1.0, 1.0, met=False)]),
-                            table([], "abc1234"))  # fmt: skip
+    missed = fake_row("a", "x", 1.0, 1.0, met=False, reason="force evaluation 75 %")
+    text = bench_run.render(table([missed]), table([], "abc1234"))
     assert "commit `def5678`" in text
     assert "2 cores, Fake CPU" in text and "1.50 before, 2.50 after" in text
     assert "previous one (commit `abc1234`" in text
     assert table_rows(text)[0][8] == "**no**"
     assert "previous one" not in bench_run.render(table([]), None)
+    # a missed target is listed with its measured reason
+    assert "## Targets not met" in text and "- **a** (<= 25 s): force evaluation 75 %" in text
+    assert "Targets not met" not in bench_run.render(table([fake_row("b", "x", 1, 1, True)]))
 
 
 def test_only_carries_rows_of_modules_not_run(bench_run):
@@ -95,9 +98,11 @@ def test_rows_are_checked_and_a_failing_module_becomes_a_row(bench_run, tmp_path
         bench_run.check_row("x", {"name": "a", "command": "c", "wall_s": 1.0})
     with pytest.raises(ValueError, match="met = 'yes' has wrong type"):
         bench_run.check_row("x", fake_row("a", "x", 1.0, 1.0) | {"met": "yes"})
+    with pytest.raises(ValueError, match="misses its target and gives no reason"):
+        bench_run.check_row("x", fake_row("a", "x", 1.0, 1.0, met=False))
     (tmp_path / "bench_broken.py").write_text("def run(quick):\n    raise RuntimeError('boom')\n")
     monkeypatch.setattr(bench_run, "HERE", tmp_path)
     assert bench_run.discover() == ["broken"]
     (row,) = bench_run.run_module("broken", quick=True)
     assert row["name"] == "broken (failed)" and row["met"] is False
-    assert "RuntimeError: boom" in row["accuracy"]
+    assert "RuntimeError: boom" in row["accuracy"] and "RuntimeError: boom" in row["reason"]
