@@ -94,6 +94,9 @@ def main_job(quick: bool) -> dict:
         if quick
         else f"<= {MAIN_JOB_TARGET_S:g} s on 2 cores (judged on the idle estimate)",
         met=None if quick else idle <= MAIN_JOB_TARGET_S,
+        reason=f"the process's own work (the compared runs and the report, serial) took "
+        f"{own:.0f} s of CPU and the study's levels {workers:.0f} s, shared over {cores} "
+        f"cores: {idle:.0f} s",
     )
 
 
