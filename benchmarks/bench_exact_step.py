@@ -3,7 +3,9 @@
 The exact top span (``lumped.top_segment = "exact"``) at dx = 10 m on the paper presets
 and the CI cases of ``validate/suites/ci.toml``: relative L2 of u1 against the converged
 Galerkin model (enriched basis, material damping, 1 ms), as the validation compares
-(t > 1 s). 5 ms is the step to adopt if it holds 0.5 % on every case.
+(t > 1 s). The larger step is the exact top's default
+(``lumped.exudyn.exact_time_step``, 5 ms), which must hold 0.5 % on every case; the
+smaller is the default of whole segments (``lumped.time_step``), the exact top's before.
 
     python benchmarks/bench_exact_step.py            # every case, 2 and 5 ms
     python benchmarks/bench_exact_step.py --quick    # two short cases
@@ -18,18 +20,23 @@ from bench_lumped import agreement
 from common import converged_galerkin, measure, row
 
 from hoist import lumped
+from hoist.core.description import LumpedSettings
 from hoist.core.scenario import load_scenario
 
 SUITES = Path(__file__).resolve().parents[1] / "validate" / "suites"
 PRESETS = ("paper-fig6", "paper-fig7", "paper-fig9", "paper-fig13", "paper-fig14")
+#: the scenarios of the CI tier (the PyBullet one run here on Exudyn)
 CI_CASES = (
     "ci-fig6-first-passage",
     "ci-short-lowering",
     "ci-short-asymmetric",
     "ci-short-hoisting",
+    "ci-short-s-curve",
+    "ci-pybullet-short",
 )
-#: the time steps compared, s, and the bound the larger one must hold
-STEPS = (0.002, 0.005)
+#: the time steps compared, s: the defaults of whole segments and of the exact top
+STEPS = (LumpedSettings().time_step, LumpedSettings().exudyn.exact_time_step)
+#: the bound the exact top's default step must hold
 BOUND = 0.005
 SEGMENT_LENGTH = 10.0
 
@@ -45,7 +52,9 @@ def cases(quick: bool) -> dict:
         chosen = {name: load_scenario(name) for name in PRESETS}
         chosen |= {name: load_scenario(SUITES / f"{name}.toml") for name in CI_CASES}
     return {
-        name: s.replace("lumped", segment_length=SEGMENT_LENGTH, top_segment="exact")
+        name: s.replace(
+            "lumped", backend="exudyn", segment_length=SEGMENT_LENGTH, top_segment="exact"
+        )
         for name, s in chosen.items()
     }
 
@@ -70,10 +79,11 @@ def run(quick: bool) -> list[dict]:
     for h, results in study(quick).items():
         worst = max(results, key=lambda r: r[1])
         listed = ", ".join(f"{name} {100 * e:.3f} %" for name, e, _, _ in results)
-        bounded = h == max(STEPS)
+        bounded = h == STEPS[1]
+        default = "the default" if bounded else "the default of whole segments"
         rows.append(
             row(
-                f"Exudyn exact top, dx = {SEGMENT_LENGTH:g} m, h = {1e3 * h:g} ms: "
+                f"Exudyn exact top, dx = {SEGMENT_LENGTH:g} m, h = {1e3 * h:g} ms ({default}): "
                 f"{len(results)} cases, total",
                 "python benchmarks/run.py --only exact_step" + (" --quick" if quick else ""),
                 sum(r[2] for r in results),

@@ -73,6 +73,11 @@ class Family:
         The family of this family's Richardson estimate, added as a row ("" for none).
     fixed : tuple of (str, object)
         Settings of the model's section every level of the family has besides ``setting``.
+    kept : tuple of str
+        Settings of the model's section every level takes from the compared run, stated
+        so that no default that follows ``fixed`` changes them (the exact top segment's
+        own step, ``lumped.exudyn.exact_time_step``): the family then refines
+        ``setting`` alone.
     limit_of_compared : bool
         The compared run is not one of the family's levels, but converges to the same
         limit: the family's ``term`` of the budget is then the compared run's distance to
@@ -94,6 +99,7 @@ class Family:
     finding: str = ""
     extrapolated: str = ""
     fixed: tuple[tuple[str, object], ...] = ()
+    kept: tuple[str, ...] = ()
     limit_of_compared: bool = False
 
     def size(self, level: float) -> float:
@@ -162,6 +168,8 @@ FAMILIES: dict[str, Family] = {
             term="dx",
             extrapolated="lumped-dx-exact-limit",
             fixed=(("top_segment", "exact"),),
+            # the compared chain's step: its dx distance must not mix in an h error
+            kept=("time_step",),
             limit_of_compared=True,
             worse="shorter segments moved the exact-top-segment chain away from the Galerkin "
             "model: it is not in its asymptotic range, or the models differ in their physics",
@@ -579,6 +587,7 @@ def _lumped_levels(
     ):
         own = getattr(lump, key)
         fixed = dict(FAMILIES[family].fixed)
+        fixed |= {k: getattr(lump, k) for k in FAMILIES[family].kept}
         if fixed and not exact_family:
             if values:
                 notes.append(

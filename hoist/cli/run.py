@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -128,17 +129,32 @@ RUN_COMMANDS: dict[str, tuple[str, tuple[Option, ...]]] = {
 }
 
 
-def cmd_run(args) -> int:
-    """Handler of ``hoist run MODEL``."""
+def run_scenario(args) -> Scenario:
+    """The scenario ``hoist run MODEL`` runs: the file's, with the options given.
+
+    The lumped options count as keys the file set, so the backend's own defaults
+    (:meth:`~hoist.core.description.LumpedSettings.for_backend`) fill only the others:
+    ``--backend pybullet`` brings PyBullet's segment length, ``--top-segment exact``
+    the step of the exact top segment, unless ``--time-step`` is given.
+    """
     model = MODEL_INFO[args.model]
     scenario = with_output(load_scenario(args.scenario), args)
-    if getattr(args, "backend", None):
-        # the backend's own segment length and step first; the options below still win
-        scenario = scenario.replace(None, lumped=scenario.lumped.for_backend(args.backend))
+    given = set()
     for option in RUN_COMMANDS.get(model.name, ("", ()))[1]:
         section = option.section or model.section
         scenario = apply(scenario, section, **{option.key: getattr(args, option.key)})
-    return _run_and_save(model, scenario, Path(args.out), args.scenario)
+        if section == "lumped" and getattr(args, option.key) is not None:
+            given.add(option.key)
+    if given:
+        lumped = dataclasses.replace(scenario.lumped, given=scenario.lumped.given | given)
+        scenario = scenario.replace(None, lumped=lumped.for_backend(lumped.backend))
+    return scenario
+
+
+def cmd_run(args) -> int:
+    """Handler of ``hoist run MODEL``."""
+    model = MODEL_INFO[args.model]
+    return _run_and_save(model, run_scenario(args), Path(args.out), args.scenario)
 
 
 def register(commands) -> None:

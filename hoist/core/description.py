@@ -580,6 +580,26 @@ class PybulletSettings(Section):
 
 
 @dataclass(frozen=True)
+class ExudynSettings(Section):
+    """The Exudyn backend's step with the exact top segment, unless ``[lumped]`` sets
+    ``time_step``; with whole top segments its step is ``lumped.time_step``'s default.
+
+    5 ms, chosen by measurement: the exact top span must stay within 0.5 % of the
+    converged Galerkin model at it on the paper presets and the CI cases
+    (``benchmarks/bench_exact_step.py``), which whole segments do not at 5 ms; the
+    measured cost and error: ``docs/performance.md``.
+    """
+
+    exact_time_step: float = setting(
+        "number",
+        "Integrator step with Exudyn and the exact top segment",
+        0.005,
+        unit="s",
+        bound="positive",
+    )
+
+
+@dataclass(frozen=True)
 class LumpedSettings(Section):
     """Settings of the lumped-mass multibody model (the ADAMS replacement)."""
 
@@ -593,7 +613,8 @@ class LumpedSettings(Section):
     time_step: float = setting(
         "number",
         "Integrator step; must divide output.dt (its error against a shorter step: "
-        "docs/performance.md)",
+        "docs/performance.md). Left out, the backend's own where it has one: "
+        "lumped.exudyn.exact_time_step with the exact top segment, lumped.pybullet.time_step",
         0.002,
         unit="s",
         bound="positive",
@@ -635,11 +656,15 @@ class LumpedSettings(Section):
         unit="N m^2",
         bound="non-negative",
     )
+    exudyn: ExudynSettings = setting(
+        "table", "Defaults of the Exudyn backend", table=ExudynSettings
+    )
     pybullet: PybulletSettings = setting(
         "table", "Defaults of the PyBullet backend", table=PybulletSettings
     )
 
-    #: the keys of ``[lumped]`` its file set, which a backend's own defaults leave alone
+    #: the keys of ``[lumped]`` its file (or :meth:`Scenario.replace`) set, which a
+    #: backend's own defaults leave alone
     given: frozenset[str] = dataclasses.field(default=frozenset(), compare=False, repr=False)
 
     def for_backend(self, backend: str) -> LumpedSettings:
@@ -647,11 +672,19 @@ class LumpedSettings(Section):
         segment where the file did not set them (:attr:`given`).
 
         The one place backend defaults are resolved: when a file is read, for
-        ``--backend`` and for the compared run of a validation.
+        ``--backend`` and for the compared run of a validation. The step the file left
+        out follows the top segment then chosen: the backend's ``exact_time_step`` with
+        the exact one where it declares it, else its ``time_step``, else the declared
+        default of ``lumped.time_step``.
         """
         own = getattr(self, backend, None)
         defaults = {} if own is None else dataclasses.asdict(own)
+        exact_step = defaults.pop("exact_time_step", None)
         keep = {k: v for k, v in defaults.items() if k not in self.given}
+        if "time_step" not in self.given:
+            top = keep.get("top_segment", self.top_segment)
+            step = defaults.get("time_step", LumpedSettings().time_step)
+            keep["time_step"] = exact_step if top == "exact" and exact_step else step
         return dataclasses.replace(self, backend=backend, **keep)
 
 
@@ -1386,13 +1419,15 @@ class Scenario(Section):
     def replace(self, section: str | None = None, **changes) -> Scenario:
         """A copy with ``changes`` applied to ``section`` (or to the top level).
 
-        Values are checked again, so an override gets the same errors as a file.
+        Values are checked again, so an override gets the same errors as a file. Keys
+        changed in ``[lumped]`` count as set (:attr:`LumpedSettings.given`), as a file's.
         """
         if section is None:
             return dataclasses.replace(self, **changes)
-        return dataclasses.replace(
-            self, **{section: dataclasses.replace(getattr(self, section), **changes)}
-        )
+        old = getattr(self, section)
+        if isinstance(old, LumpedSettings):
+            changes = {"given": old.given | changes.keys(), **changes}
+        return dataclasses.replace(self, **{section: dataclasses.replace(old, **changes)})
 
     def to_dict(self) -> dict[str, Any]:
         """The fully resolved scenario as plain TOML-ready data.

@@ -588,3 +588,58 @@ def test_backend_defaults_leave_the_keys_the_file_set(tmp_path, fig6_text):
     chosen = load_text(tmp_path, fig6_text + '\n[lumped]\nbackend = "pybullet"\n')
     assert (chosen.lumped.segment_length, chosen.lumped.top_segment) == (10.0, "exact")
     assert load_scenario("paper-fig6").lumped.for_backend("pybullet").segment_length == 10.0
+
+
+EXACT = 'top_segment = "exact"\n'
+
+
+@pytest.mark.parametrize(
+    ("backend", "lumped", "step"),
+    [
+        # Exudyn: whole segments lose accuracy at 5 ms, the exact top span holds 0.5 %
+        ("exudyn", "", 0.002),
+        ("exudyn", EXACT, 0.005),
+        ("exudyn", EXACT + "[lumped.exudyn]\nexact_time_step = 0.004\n", 0.004),
+        # PyBullet: 2 m segments diverge at 5 ms, whole or exact
+        ("pybullet", "", 0.002),
+        ("pybullet", 'top_segment = "whole"\n', 0.002),
+        ("pybullet", EXACT, 0.002),
+        # a step the file sets always wins
+        ("exudyn", EXACT + "time_step = 0.001\n", 0.001),
+        ("exudyn", "time_step = 0.004\n", 0.004),
+        ("pybullet", "time_step = 0.001\n", 0.001),
+    ],
+)
+def test_default_step_follows_backend_and_top_segment(tmp_path, fig6_text, backend, lumped, step):
+    """The step a file leaves out is its backend's for the top segment then chosen, on
+    reading the file and on switching to the backend (--backend, the compared run) alike.
+    Fails if the exact top's 5 ms leaked to whole segments or to PyBullet, or overrode
+    a step the file set."""
+    chosen = load_text(tmp_path, f'{fig6_text}\n[lumped]\nbackend = "{backend}"\n{lumped}')
+    switched = load_text(tmp_path, f"{fig6_text}\n[lumped]\n{lumped}").lumped.for_backend(backend)
+    assert chosen.lumped.time_step == switched.time_step == step
+
+
+def test_switching_backends_keeps_no_step_of_the_other(tmp_path, fig6_text):
+    """There and back: the exact top's step with Exudyn, PyBullet's own with PyBullet,
+    and Exudyn's again on return."""
+    exact = load_text(tmp_path, fig6_text + "\n[lumped]\n" + EXACT).lumped
+    there = exact.for_backend("pybullet")
+    assert (exact.time_step, there.time_step, there.for_backend("exudyn").time_step) == (
+        0.005,
+        0.002,
+        0.005,
+    )
+
+
+def test_a_step_set_in_python_wins_like_a_files():
+    """Scenario.replace counts as setting the key: an exact top at 2 ms built in Python
+    and compared with --backend exudyn keeps its 2 ms, and PyBullet keeps its dx."""
+    from hoist.core.overrides import compared_settings
+
+    built = load_scenario("paper-fig6").replace(
+        "lumped", top_segment="exact", time_step=0.002, segment_length=2.0
+    )
+    assert compared_settings(built, backend="exudyn").lumped.time_step == 0.002
+    assert compared_settings(built, backend="pybullet").lumped.segment_length == 2.0
+    assert built.lumped.for_backend("exudyn") == built.lumped

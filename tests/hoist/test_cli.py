@@ -26,6 +26,29 @@ def test_run_galerkin_writes_the_shared_columns(tmp_path, capsys):
     assert result.meta["basis"] == "paper"
 
 
+@pytest.mark.parametrize(
+    ("options", "expected"),
+    [
+        ([], ("exudyn", 1.0, "whole", 0.002)),
+        (["--top-segment", "exact"], ("exudyn", 1.0, "exact", 0.005)),
+        (["--top-segment", "exact", "--time-step", "0.001"], ("exudyn", 1.0, "exact", 0.001)),
+        (["--backend", "pybullet"], ("pybullet", 10.0, "exact", 0.002)),
+        (["--backend", "pybullet", "--segment-length", "2"], ("pybullet", 2.0, "exact", 0.002)),
+        (["--backend", "exudyn", "--top-segment", "exact"], ("exudyn", 1.0, "exact", 0.005)),
+    ],
+)
+def test_run_lumped_options_count_as_set(tmp_path, options, expected):
+    """hoist run lumped: an option wins over the backend's defaults like a file's key,
+    and the step left out follows the top segment asked for (the exact top's own 5 ms
+    with Exudyn)."""
+    from hoist.cli import build_parser
+    from hoist.cli.run import run_scenario
+
+    args = build_parser().parse_args(["run", "lumped", "paper-fig6", *options, "--out", "r.csv"])
+    lump = run_scenario(args).lumped
+    assert (lump.backend, lump.segment_length, lump.top_segment, lump.time_step) == expected
+
+
 def test_run_galerkin_options_reach_the_solver(tmp_path):
     out = tmp_path / "r.npz"
     args = ["run", "galerkin", "paper-fig6", "--t-end", "1", "--modes", "6", "--basis", "enriched"]

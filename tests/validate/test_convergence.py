@@ -147,20 +147,23 @@ def test_exact_family_limit_gives_the_dx_term():
 
 def test_whole_chain_plan_uses_the_exact_family(scenario):
     """The paper's whole 1 m chain: the exact-top-segment levels run with top_segment
-    "exact", the whole 0.5 m level only when thorough; a compared chain with the exact top
-    segment does not run the second family."""
+    "exact" at the compared chain's step (2 ms, not the exact top's own 5 ms default, so
+    the family's distances are dx alone), the whole 0.5 m level only when thorough; a
+    compared chain with the exact top segment does not run the second family."""
     from hoist.validate.convergence import _lumped_levels
 
     whole = scenario.replace("lumped", top_segment="whole", segment_length=1.0).replace(
         "validate", convergence_segment_lengths=(0.5,), convergence_exact_segment_lengths=(10, 5)
     )
+    step = {"time_step": whole.lumped.time_step}
+    assert step == {"time_step": 0.002} != {"time_step": whole.lumped.exudyn.exact_time_step}
     notes = []
     plan = _lumped_levels(whole, None, notes)
     dx = [(f, lv, s) for f, lv, s in plan if f.startswith("lumped-dx")]
     assert dx == [
         ("lumped-dx", 1.0, None),
-        ("lumped-dx-exact", 10, {"segment_length": 10, "top_segment": "exact"}),
-        ("lumped-dx-exact", 5, {"segment_length": 5, "top_segment": "exact"}),
+        ("lumped-dx-exact", 10, {"segment_length": 10, "top_segment": "exact", **step}),
+        ("lumped-dx-exact", 5, {"segment_length": 5, "top_segment": "exact", **step}),
     ]
     assert any("--thorough" in n for n in notes)
     thorough = whole.replace("validate", convergence_thorough=True)
