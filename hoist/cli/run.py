@@ -106,7 +106,16 @@ RUN_COMMANDS: dict[str, tuple[str, tuple[Option, ...]]] = {
         (
             Option("backend", {"choices": BACKENDS, "help": "multibody engine"}),
             Option("segment_length", {"type": float, "metavar": "DX", "help": "segment length, m"}),
-            Option("time_step", {"type": float, "metavar": "H", "help": "integrator step, s"}),
+            Option(
+                "time_step",
+                {
+                    "type": float,
+                    "metavar": "H",
+                    "help": "integrator step, s (default from the scenario; where it sets none, "
+                    "the backend's for the top segment, lumped.exudyn.exact_time_step with "
+                    "Exudyn's exact one)",
+                },
+            ),
             Option(
                 "prestrain",
                 {
