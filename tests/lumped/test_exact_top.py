@@ -83,3 +83,37 @@ def test_order_in_segment_length(up_trip, converged_galerkin):
         f"exact: order actual {exact_slope:.3f}, desired 0, tolerance 0.2 (errors {exact})"
     )
     assert exact.max() <= 0.003, f"exact: errors {exact}, tolerance 0.003"
+
+
+def test_default_step_is_in_the_second_order_range():
+    """The exact top segment's default step with Exudyn (5 ms) is where generalized alpha
+    is second order: on the CI lowering (10 m to 200 m, 1.5 and 3 Hz, exact 10 m
+    segments) u1's errors against a 0.625 ms run at 5, 2.5 and 1.25 ms have slope 2 on
+    log h (np.polyfit; measured 2.15), and the 5 ms error (measured 0.175 %) leaves room
+    under the 0.5 % bar against Galerkin for the chain's own 0.2 %: at most 0.3 %."""
+    pytest.importorskip("exudyn")
+    from pathlib import Path
+
+    from hoist.core.description import LumpedSettings
+    from hoist.core.scenario import load_scenario
+
+    suites = Path(__file__).resolve().parents[2] / "validate" / "suites"
+    chain = load_scenario(suites / "ci-short-lowering.toml").replace(
+        "lumped", segment_length=10.0, top_segment="exact"
+    )
+    default = LumpedSettings().exudyn.exact_time_step
+    steps = np.array([default, default / 2, default / 4])
+    fine = lumped.simulate(chain.replace("lumped", time_step=default / 8))
+    after = fine.t > 1.0  # the validation's t_start: the start-up is not compared
+    errors = np.array(
+        [
+            rel_l2(
+                lumped.simulate(chain.replace("lumped", time_step=h))["u1"][after],
+                fine["u1"][after],
+            )
+            for h in steps
+        ]
+    )
+    order = np.polyfit(np.log(steps), np.log(errors), 1)[0]
+    assert abs(order - 2.0) <= 0.3, f"order actual {order:.3f}, desired 2, tolerance 0.3 ({errors})"
+    assert errors[0] <= 0.003, f"5 ms: error actual {errors[0]:.5f}, tolerance 0.003"
