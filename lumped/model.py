@@ -539,6 +539,11 @@ def _check_settings(scenario: Scenario) -> None:
     settings = scenario.lumped
     dx, h, dt = settings.segment_length, settings.time_step, scenario.output.dt
     shortest = scenario.motion.initial_length
+    # a default step depends on the backend and the top segment: say it was not the file's
+    origin = (
+        "" if "time_step" in settings.given else " (the default for this backend and top segment)"
+    )
+    step = f"{h:g} s{origin}"
     if settings.top_segment == "whole" and whole_multiple(shortest, dx) is None:
         raise ScenarioError(
             "lumped.segment_length",
@@ -549,12 +554,12 @@ def _check_settings(scenario: Scenario) -> None:
     if h > dt * (1.0 + _GRID_TOLERANCE):
         raise ScenarioError(
             "lumped.time_step",
-            f"{h:g} s is larger than the output interval output.dt = {dt:g} s",
+            f"{step} is larger than the output interval output.dt = {dt:g} s",
         )
     if whole_multiple(dt, h) is None:
         raise ScenarioError(
             "lumped.time_step",
-            f"{h:g} s must divide the output interval output.dt = {dt:g} s a whole number "
+            f"{step} must divide the output interval output.dt = {dt:g} s a whole number "
             "of times, so every output sample falls on a step",
         )
 

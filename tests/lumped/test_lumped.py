@@ -126,6 +126,15 @@ def test_bad_settings_name_the_key(section, changes, key):
     assert info.value.key == key
 
 
+def test_a_default_step_that_misses_the_samples_says_it_was_the_default():
+    """The exact top's 5 ms default against 2 ms samples: the file never set the step, so
+    the message must say where 0.005 s came from."""
+    scenario = short_trip().replace("lumped", top_segment="exact").replace("output", dt=0.002)
+    with pytest.raises(ScenarioError, match=r"0.005 s \(the default for this backend") as info:
+        lumped.simulate(scenario)
+    assert info.value.key == "lumped.time_step"
+
+
 def test_rope_hauled_in_below_half_a_segment_is_refused():
     """An excitation that hauls a 1 m rope in to 0.2 m: captures would leave only the
     rope end on a bushing five times too compliant, so it is refused before the run,
