@@ -150,13 +150,16 @@ class ParallelRopes:
 
     @cached_property
     def _integral_stack(self) -> np.ndarray:
-        """The constant integrals of :attr:`integral_names`, flattened, shape (n^2, 8).
-
-        Stored this way round because (n^2 x 8) @ (8 x N) runs several times faster in
-        OpenBLAS than the (N x 8) @ (8 x n^2) product with the same result.
-        """
+        """The constant integrals of :attr:`integral_names`, flattened, shape (8, n^2)."""
         stack = np.stack([getattr(self.integrals, k) for k in self.integral_names])
-        return np.ascontiguousarray(stack.reshape(len(self.integral_names), -1).T)
+        return stack.reshape(len(self.integral_names), -1)
+
+    @cached_property
+    def _integral_stack_t(self) -> np.ndarray:
+        """The same with each integral transposed, for the transposed effective matrix."""
+        n = self.modes
+        stack = self._integral_stack.reshape(-1, n, n).transpose(0, 2, 1)
+        return np.ascontiguousarray(stack).reshape(len(self.integral_names), -1)
 
     @cached_property
     def _end_coupling(self) -> np.ndarray:
@@ -164,9 +167,10 @@ class ParallelRopes:
         p = self.integrals.end
         return np.kron(self.end_mass, np.outer(p, p))
 
-    def _contract(self, weights: np.ndarray) -> np.ndarray:
-        n = self.modes
-        return (self._integral_stack @ weights.T).T.reshape(-1, n, n)
+    def _contract(self, weights: np.ndarray, stack: np.ndarray | None = None) -> np.ndarray:
+        """sum_m weights[:, m] integral_m, shape (N, n, n), from weights (N, 8)."""
+        product = weights @ (self._integral_stack if stack is None else stack)
+        return product.reshape(-1, self.modes, self.modes)
 
     def rope_matrices(self, rope: int, length, speed, accel):
         """Mass, damping, stiffness (N, n, n) of one rope without the end masses, and its
@@ -215,28 +219,32 @@ class ParallelRopes:
         effective_t : numpy.ndarray
             (N, 2n, 2n), the transposed effective matrices, C-ordered: the transpose of
             each is the column-major array LAPACK solves without a copy.
-        forces : numpy.ndarray
-            (N, 2n, 4n), [K | C], so that forces @ [x; v] is the elastic and damping force.
-        load : numpy.ndarray
-            (N, 2n), N.
+        rows : numpy.ndarray
+            (N, 2n, 1 + 4n), [F | -K | -C], so that rows @ [1, x, v] is the load less
+            the elastic and damping force at the state (x, v), N.
         """
         n = self.modes
         count = np.asarray(length).shape[1]
         effective_t = np.empty((count, 2 * n, 2 * n))
-        effective_t[:] = self._end_coupling  # symmetric, so already transposed
-        forces = np.zeros((count, 2 * n, 4 * n))
-        load = self.end_load(accel)
+        rows = np.zeros((count, 2 * n, 1 + 4 * n))
+        rows[:, :, 0] = self.end_load(accel)
+        coupling = self._end_coupling  # symmetric, so already transposed
         for i in range(2):
-            rows = slice(i * n, (i + 1) * n)
+            own, other = slice(i * n, (i + 1) * n), slice((1 - i) * n, (2 - i) * n)
             mass, damping, stiffness, load_i = self.rope_coefficients(
                 i, length[i], speed[i], accel[i]
             )
             combined = mass + damping_weight * damping + stiffness_weight * stiffness
-            effective_t[:, rows, rows] += self._contract(combined).transpose(0, 2, 1)
-            forces[:, rows, rows] = self._contract(stiffness)
-            forces[:, rows, 2 * n + i * n : 2 * n + (i + 1) * n] = self._contract(damping)
-            load[:, rows] += load_i
-        return effective_t, forces, load
+            np.add(
+                self._contract(combined, self._integral_stack_t),
+                coupling[own, own],
+                out=effective_t[:, own, own],
+            )
+            effective_t[:, own, other] = coupling[own, other]
+            rows[:, own, 1 + i * n : 1 + (i + 1) * n] = self._contract(-stiffness)
+            rows[:, own, 1 + (2 + i) * n : 1 + (3 + i) * n] = self._contract(-damping)
+            rows[:, own, 0] += load_i
+        return effective_t, rows
 
     @cached_property
     def _load_quadrature(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

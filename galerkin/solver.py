@@ -168,25 +168,38 @@ def _simulate(
     accel = np.stack([k.acceleration for k in kin])
 
     ga = GeneralizedAlpha.from_spectral_radius(SPECTRAL_RADIUS)
-
     dof = 2 * system.modes
-    q = np.zeros((samples + 1, dof))
-    qd = np.zeros((samples + 1, dof))
-    qdd = np.zeros((samples + 1, dof))
-    # state rows: displacement, velocity, pseudo-acceleration, acceleration; the run
-    # starts from static equilibrium, u = u_t = 0, and the acceleration follows from the load
-    state = np.zeros((4, dof))
+    predict, gain = ga.step_operators(h)
+    # One buffer per step: [1, x_p, v_p | x, v, a_pseudo, a | a_new], each row 2n long;
+    # (x_p, v_p) is where the next step evaluates the elastic and damping force, and
+    # a_new the acceleration it solves for. The step is linear in the state, so it
+    # takes three calls: the right-hand side rows @ [1, x_p, v_p], the solve, and
+    # advance @ [state; a_new], which gives the next state and its (x_p, v_p).
+    advance = np.column_stack([predict, gain])
+    advance = np.vstack([predict[:2] @ advance, advance])
+    buffers = np.zeros((2, 1 + 7 * dof))
+    buffers[:, 0] = 1.0
+    force_at = [b[: 1 + 2 * dof] for b in buffers]
+    moved = [b[1 + 2 * dof :].reshape(5, dof) for b in buffers]
+    solved = [b[1 + 6 * dof :] for b in buffers]
+    result = [b[1 : 1 + 6 * dof].reshape(6, dof) for b in buffers]
+    # the run starts from static equilibrium, u = u_t = 0, and the acceleration follows
+    # from the load
     m0, _, _, f0 = system.system(length[:, :1], speed[:, :1], accel[:, :1])
     if applied_load is not None:
         f0 += system.applied_load(applied_load, t_steps[:1], length[:, :1])
-    state[2] = state[3] = qdd[0] = np.linalg.solve(m0[0], f0[0])
-    predict, gain = ga.step_operators(h)
-    gain = gain[:, None]
+    state = np.zeros((4, dof))
+    state[2] = state[3] = np.linalg.solve(m0[0], f0[0])
+    result[0][:] = np.vstack([predict[:2] @ state, state])
+    # x, v, a_pseudo, a at the output samples
+    record = np.empty((samples + 1, 4, dof))
+    record[0] = state
 
     chunk = int(np.clip(CHUNK_BYTES // (8 * dof**2), 16, 256))
+    now = 0  # which buffer holds the state of step k - 1
     for start in range(1, steps + 1, chunk):
         stop = min(start + chunk, steps + 1)
-        effective_t, forces, load = system.step_matrices(
+        effective_t, rows = system.step_matrices(
             length[:, start:stop],
             speed[:, start:stop],
             accel[:, start:stop],
@@ -194,20 +207,22 @@ def _simulate(
             ga.beta_eff * h**2,
         )
         if applied_load is not None:
-            load += system.applied_load(applied_load, t_steps[start:stop], length[:, start:stop])
+            rows[:, :, 0] += system.applied_load(
+                applied_load, t_steps[start:stop], length[:, start:stop]
+            )
         effective = effective_t.transpose(0, 2, 1)
-        for k, matrix, force, rhs0 in zip(range(start, stop), effective, forces, load, strict=True):
-            guess = predict @ state
-            new_acc = _solve(matrix, rhs0 - force @ guess[:2].ravel())
-            state = guess + gain * new_acc
+        for k, matrix, row in zip(range(start, stop), effective, rows, strict=True):
+            # ndarray.dot: a third of the call overhead of the @ operator on these sizes
+            _solve(matrix, row.dot(force_at[now]), out=solved[now])
+            advance.dot(moved[now], out=result[1 - now])
+            now = 1 - now
             if k % per_sample == 0:
-                q[k // per_sample] = state[0]
-                qd[k // per_sample] = state[1]
-                qdd[k // per_sample] = new_acc
-        if not np.all(np.isfinite(state)):
+                record[k // per_sample] = moved[now][:4]
+        if not np.all(np.isfinite(buffers[now])):
             raise SimulationError(f"Galerkin solution not finite at t = {t_steps[stop - 1]:.3f} s")
         if progress is not None:
             progress(float(t_steps[stop - 1]))
+    q, qd, qdd = record[:, 0], record[:, 1], record[:, 3]
 
     t = scenario.times()
     out_idx = np.arange(samples + 1) * per_sample
