@@ -54,6 +54,8 @@ from hoist.core.schema import Section, bind, setting, to_plain
 GRAVITY = 9.81  # m/s^2, the value the paper's static tensions imply
 #: output samples a scenario may ask for (16 columns of 1e7 samples take 1.3 GB)
 MAX_SAMPLES = 10_000_000
+#: (inputs, result) of the last :meth:`Scenario._shortest_lengths`, replaced as a whole
+_LAST_SHORTEST: list[tuple] = [((), ())]
 #: Galerkin trial functions per rope beyond which the dense matrices cost more memory
 #: and time than any study needs
 MAX_MODES = 400
@@ -1333,12 +1335,7 @@ class Scenario(Section):
                 + f": {samples:.3g} samples at output.dt = {self.output.dt:g} s, at most "
                 f"{MAX_SAMPLES:.0e}",
             )
-        # 1 ms (or 2e6 points on very long runs) finds the shortest rope length
-        t = np.linspace(0.0, self.t_end, int(min(max(self.t_end / 0.001, 2), 2e6)) + 1)
-        # the travel once for both ropes (a scenario is checked at least twice on loading)
-        travel = self.motion.profile(t).position
-        for i in range(2):
-            shortest = float((travel + self.head_excitation(i, t).position).min())
+        for i, shortest in enumerate(self._shortest_lengths()):
             if shortest <= 0.0:
                 raise ScenarioError(
                     f"excitation[{i}]",
@@ -1347,6 +1344,28 @@ class Scenario(Section):
         if self.uncertainty is not None:
             for item in self.uncertainty.inputs:
                 item.distributions(self)
+
+    def _shortest_lengths(self) -> tuple[float, ...]:
+        """The shortest length of each rope over the run, m, on a 1 ms grid (2e6 points
+        on very long runs).
+
+        Remembered for the last motion, excitations and actuator (by identity: sections
+        are frozen): every replace() checks the scenario again, at least twice on
+        loading, and most leave these alone, while the grid costs more than the rest of
+        loading a long run's scenario.
+        """
+        inputs = (self.t_end, self.motion, self.actuator, *self.excitation)
+        last, lengths = _LAST_SHORTEST[0]
+        if len(last) == len(inputs) and last[0] == inputs[0]:
+            if all(a is b for a, b in zip(last[1:], inputs[1:], strict=True)):
+                return lengths
+        t = np.linspace(0.0, self.t_end, int(min(max(self.t_end / 0.001, 2), 2e6)) + 1)
+        travel = self.motion.profile(t).position  # once for both ropes
+        lengths = tuple(
+            float((travel + self.head_excitation(i, t).position).min()) for i in range(2)
+        )
+        _LAST_SHORTEST[0] = (inputs, lengths)
+        return lengths
 
     @property
     def t_end(self) -> float:
