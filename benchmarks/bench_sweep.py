@@ -101,10 +101,24 @@ def run(quick: bool) -> list[dict]:
     t_end, repeats = (2.0, 1) if quick else (10.0, 2)
     count, results = sweeps(repeats, t_end, workers)
     reference = results["in this process"][1]
+    load = os.getloadavg()[0]
     out = []
     for name, (rates, rows, cpu) in results.items():
         rate = statistics.median(rates)
         local = "local worker" in name
+        met = (rate >= TARGET_RATE and rows == reference) if local and not quick else None
+        if met is False and rows != reference:
+            reason = "the rows differ from those of the in-process run"
+        elif met is False:
+            # the CPU time depends far less than the wall time on what else runs
+            reason = (
+                f"load average {load:.1f} on {workers} cores after the runs (the sweep's own "
+                f"workers are {workers} of it), best run {max(rates):.1f} cases/s; the "
+                f"sweep's CPU time, {1e3 * cpu / count:.1f} ms per case, makes "
+                f"{workers * count / cpu:.0f} cases/s on {workers} idle cores"
+            )
+        else:
+            reason = ""
         out.append(
             row(
                 f"sweep of {count} Galerkin cases of {t_end:g} s, {name}",
@@ -121,8 +135,9 @@ def run(quick: bool) -> list[dict]:
                 + ("rows identical to the in-process run" if rows == reference else "ROWS DIFFER")
                 + ("; CPU without the Dask worker processes" if "Dask" in name else ""),
                 target=f">= {TARGET_RATE:g} cases/s" if local and not quick else "",
-                met=(rate >= TARGET_RATE and rows == reference) if local and not quick else None,
+                met=met,
                 repeats=repeats,
+                reason=reason,
             )
         )
     return out
