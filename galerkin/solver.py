@@ -26,8 +26,9 @@ from hoist.galerkin.model import AppliedLoad, ParallelRopes
 #: stiff, heavily damped short-rope modes (decay rates up to ~1e9 1/s) are damped out
 #: in a few steps instead of ringing; second-order accuracy is kept.
 SPECTRAL_RADIUS = 0.8
-#: Bytes of effective matrices assembled at once: small enough to stay in cache, large
-#: enough that the vectorised assembly outweighs its Python overhead.
+#: Bytes of effective matrices assembled at once (their right-hand-side rows take about
+#: twice that again): small enough to stay in cache, large enough that the vectorised
+#: assembly outweighs its Python overhead.
 CHUNK_BYTES = 2**20
 
 
