@@ -181,7 +181,8 @@ class ParallelRopes:
     def end_load(self, accel) -> np.ndarray:
         """Rigid acceleration of the end masses, -(M_end a)_i, acting through p, (N, 2n)."""
         force = -np.asarray(accel).T @ self.end_mass.T
-        return np.kron(force, self.integrals.end)
+        # np.kron(force, p) without its general-purpose overhead
+        return (force[:, :, None] * self.integrals.end).reshape(len(force), -1)
 
     def system(self, length, speed, accel):
         """Dense M, C, K (N, 2n, 2n) and F (N, 2n) at N instants.
