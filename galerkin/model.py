@@ -219,7 +219,7 @@ class ParallelRopes:
         -------
         effective_t : numpy.ndarray
             (N, 2n, 2n), the transposed effective matrices, C-ordered: the transpose of
-            each is the column-major array LAPACK solves without a copy.
+            each is column-major, the order LAPACK works in (its copy is then contiguous).
         rows : numpy.ndarray
             (N, 2n, 1 + 4n), [F | -K | -C], so that rows @ [1, x, v] is the load less
             the elastic and damping force at the state (x, v), N.
