@@ -5,7 +5,9 @@ A model run stores the scenario it ran, fully resolved, in ``meta["run_scenario"
 the table by its SHA-256). A stored result stands in for a run only when that record
 agrees with the scenario the run would get on every key the result depends on
 (:func:`differences`): the physical sections, the excitation and the motion, the end
-time and the model's own settings. Results brought in from other tools carry the
+time and the model's own settings; an input file (a drive log, an excitation or actuator
+table) by its content, its SHA-256 recorded beside its path (``file_sha256``), so an
+edited file is not trusted by its unchanged name. Results brought in from other tools carry the
 provenance of their import instead (``meta["provenance"]["kind"] == "import"``) and
 are checked by :func:`check_imported`.
 """
@@ -40,10 +42,36 @@ IMPORTED = "import"
 
 
 def run_record(scenario: Scenario) -> dict[str, Any]:
-    """The record a run stores: ``scenario.to_dict()`` with ``output.t_end`` resolved."""
+    """The record a run stores: ``scenario.to_dict()`` with ``output.t_end`` resolved and
+    a ``file_sha256`` beside every input file's ``file`` key (not in
+    :data:`NOT_COMPARED` sections, which no result depends on)."""
     data = scenario.to_dict()
     data.setdefault("output", {})["t_end"] = scenario.t_end
+    for section, value in data.items():
+        if section not in NOT_COMPARED:
+            _digest_files(value)
     return data
+
+
+def _digest_files(value: Any) -> None:
+    """Add ``file_sha256`` beside each ``file`` key in ``value`` (tables and their lists)."""
+    if isinstance(value, list):
+        for item in value:
+            _digest_files(item)
+    elif isinstance(value, dict):
+        for item in value.values():
+            _digest_files(item)
+        if isinstance(value.get("file"), str):
+            value["file_sha256"] = file_sha256(Path(value["file"]))
+
+
+def file_sha256(path: Path) -> str:
+    """SHA-256 of a file, read in chunks (result files reach gigabytes)."""
+    digest = hashlib.sha256()
+    with path.open("rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 16), b""):
+            digest.update(chunk)
+    return digest.hexdigest()
 
 
 def flat(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:

@@ -8,7 +8,6 @@ samples in the scenario's 0 to t_end and records the provenance in ``meta``.
 
 from __future__ import annotations
 
-import hashlib
 import importlib
 from pathlib import Path
 
@@ -17,7 +16,7 @@ import numpy as np
 from hoist.core.channels import COMPARED_CHANNEL_INFO, COMPARED_CHANNELS
 from hoist.core.errors import MappingError
 from hoist.core.mapping import ChannelMap, Mapping, load_mapping
-from hoist.core.provenance import IMPORTED
+from hoist.core.provenance import IMPORTED, file_sha256
 from hoist.core.results import TimeHistory
 from hoist.reference.columns import Request
 from hoist.reference.units import to_si
@@ -29,15 +28,6 @@ RESAMPLING = (
     "linear interpolation onto the pair's common grid (their overlap at the coarser median "
     "step), as for the models"
 )
-
-
-def sha256(path: Path) -> str:
-    """SHA-256 of a file, read in chunks (result files reach gigabytes)."""
-    digest = hashlib.sha256()
-    with path.open("rb") as fh:
-        for chunk in iter(lambda: fh.read(1 << 16), b""):
-            digest.update(chunk)
-    return digest.hexdigest()
 
 
 def _row_error(key: str, what: str, row: int, t: np.ndarray | None) -> MappingError:
@@ -190,7 +180,7 @@ def _load(mapping: Mapping, scenario) -> TimeHistory:
     uncertainty = ref.uncertainties()
     if not any(uncertainty.values()):
         notes.append("no uncertainty given: the data are taken as exact")
-    digest = sha256(ref.file)
+    digest = file_sha256(ref.file)
     meta = {
         "model": "reference",
         "name": ref.name,
@@ -228,7 +218,7 @@ def as_reference(spec: TimeHistory | Mapping | str | Path, scenario=None) -> Tim
     history = TimeHistory.load(path)
     if history.meta.get("model") != "reference":
         source_model = history.meta.get("model")
-        digest = sha256(path)
+        digest = file_sha256(path)
         history.meta.update(model="reference", name=path.stem, source=path.name)
         history.meta.update(
             source_sha256=digest,

@@ -108,6 +108,28 @@ def test_stored_result_of_other_scenario_short_or_partial_is_refused(stored):
         validate_files(stored, g, stored / "part.npz")
 
 
+def test_stored_result_of_an_edited_table_file_is_refused(scenario, synthesize, tmp_path):
+    """A drive log or excitation table edited under the same name: the stored results
+    ran on the old content, so they are refused (and named), not trusted by the path.
+
+    Fails if the record compares a table file by its path alone."""
+    table = tmp_path / "e2.csv"
+    table.write_text("t,e\n0,0\n30,0.01\n60,0\n")
+    sine = scenario.excitation[1]
+    wobble = type(sine)(kind="table", file=table.resolve())
+    case = scenario.replace(excitation=(scenario.excitation[0], wobble))
+    (tmp_path / "case.toml").write_text(case.to_toml())
+    for model, gain in (("galerkin", 1.0), ("lumped", 1.01)):
+        synthesize(case, model, gain=gain).save(tmp_path / f"{model}.csv")
+    g, lump = tmp_path / "galerkin.csv", tmp_path / "lumped.csv"
+    table.write_text("t,e\n0,0\n30,0.02\n60,0\n")
+    with pytest.raises(
+        HoistError, match=r"galerkin.*excitation\[1\]\.file_sha256 = '[0-9a-f]{64}'"
+    ):
+        validate_files(tmp_path, g, lump)
+    assert validate_files(tmp_path, g, lump, "--allow-different", "excitation") == 0
+
+
 def test_perturbing_a_stored_model_is_refused(stored):
     """--perturb of a model whose result is a stored file raises instead of being ignored.
 
