@@ -182,12 +182,17 @@ def run_case(case: Case, out: Path, report: bool = True) -> CaseOutcome:
     except interrupt.Interrupted as stop:
         keep_interrupted(stop, folder)
         raise
-    with staged_folder(folder) as stage:  # the case's folder changes as a whole
-        write_results(v, stage)
-        if report:
-            from hoist.validate.outputs.report import write_report
+    try:
+        with staged_folder(folder) as stage:  # the case's folder changes as a whole
+            write_results(v, stage)
+            if report:
+                from hoist.validate.outputs.report import write_report
 
-            write_report(v, stage / f"{case.name}.pdf")
+                write_report(v, stage / f"{case.name}.pdf")
+    except Exception as exc:  # a full disk or a plotting failure ends this case only
+        detail = str(exc) if isinstance(exc, HoistError) else f"{type(exc).__name__}: {exc}"
+        why = f"writing its results failed ({detail}); {folder} is unchanged"
+        return CaseOutcome(case, False, time.perf_counter() - start, why, error=True)
     c = v.comparison
     summary = ", ".join(
         f"{ch} rel_l2 {c.value(ch, 'rel_l2'):.4f} corr {c.value(ch, 'correlation'):.5f}"

@@ -178,6 +178,36 @@ def test_suite_command_exits_1_on_a_crashed_negative_control(monkeypatch, tmp_pa
     assert ",error,0," in (tmp_path / "o" / "suite-s.csv").read_text()
 
 
+def test_a_case_whose_outputs_cannot_be_written_is_an_error_and_the_suite_goes_on(
+    monkeypatch, tmp_path, capsys
+):
+    """A full disk or a plotting failure while one case writes its results: that case is
+    an error (never its expected verdict) and the next case still runs.
+
+    Fails if the exception ends the suite without a summary."""
+    ran = []
+
+    def validated(scenario, **kwargs):
+        ran.append(scenario.name)
+        return object()
+
+    def full_disk(validation, folder):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr("hoist.validate.runner.validate_scenario", validated)
+    monkeypatch.setattr("hoist.validate.outputs.exports.write_results", full_disk)
+    (tmp_path / "s.toml").write_text(
+        '[[case]]\nname = "a"\nscenario = "paper-fig6"\n'
+        '[[case]]\nname = "b"\nscenario = "paper-fig7"\n'
+    )
+    code = run(["suite", "--file", str(tmp_path / "s.toml"), "--out", str(tmp_path / "o")])
+    assert code == 1 and len(ran) == 2
+    err = capsys.readouterr().err
+    assert "case a: writing its results failed (" in err and "No space left" in err
+    summary = (tmp_path / "o" / "suite-s.csv").read_text()
+    assert summary.count(",error,") == 2
+
+
 @pytest.mark.parametrize(
     "line, key",
     [
