@@ -111,5 +111,11 @@ def uncertainty_command(args: argparse.Namespace) -> int:
 
 
 def _header(path: Path) -> tuple[str, ...]:
+    """The column names of ``samples.csv`` (after the study's identity line)."""
+    from hoist.studies.sweep.identity import HEADER_PREFIX
+
     with path.open(encoding="utf-8") as fh:
-        return tuple(fh.readline().rstrip("\n").split(","))
+        for line in fh:
+            if not line.startswith(HEADER_PREFIX):
+                return tuple(line.rstrip("\n").split(","))
+    return ()

@@ -1427,8 +1427,8 @@ class Scenario(Section):
         return self.excitation[rope].signal(t) + self.actuator_kinematics(rope, t)
 
     def input_files(self) -> list[Path]:
-        """The table files a run reads (excitation and actuator tables)."""
-        files = [e.file for e in self.excitation] + [self.actuator.file]
+        """The table files a run reads (the drive log, excitation and actuator tables)."""
+        files = [self.motion.file] + [e.file for e in self.excitation] + [self.actuator.file]
         return [Path(f) for f in files if f is not None]
 
     def rope_kinematics(self, rope: int, t) -> Kinematics:

@@ -516,6 +516,11 @@ def test_drive_log_scenario_round_trip_and_runs(fig6_text, tmp_path, capsys):
     meta = simulate(scenario.replace("output", t_end=3.0)).meta["motion"]
     assert meta["kind"] == "table" and meta["log_samples"] == len(t)
     assert meta["length_deviation_max_m"] < 2e-3 and meta["speed_deviation_max_m_s"] < 1e-2
+    # the log is an input of the run: never overwritten by an output, and trusted by its
+    # content in a stored result's record
+    assert scenario.input_files() == [(tmp_path / "log.csv").resolve()]
+    assert main(["run", "galerkin", str(path), "--out", str(tmp_path / "log.csv")]) == 2
+    assert "log.csv" in capsys.readouterr().err
 
 
 def test_noisy_drive_log_is_a_validity_warning(fig6_text, tmp_path):

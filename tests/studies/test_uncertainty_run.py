@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from hoist.cli import main
+from hoist.cli import uncertainty as uncertainty_command
 from hoist.core.scenario import load_scenario, with_uncertainty
 from hoist.studies.sweep.table import SweepTable
 from hoist.studies.uncertainty.run import read_bands, run_uncertainty
@@ -68,7 +69,9 @@ def test_files_and_summary(serial):
     found = json.loads((out / "summary.json").read_text())
     assert found["schema_version"] == 1 and found["completed"] == 20
     assert set(found["sobol"]) == {"peak_u1", "peak_u2", "peak_sheave_tension", "dynamic_factor"}
-    header = (out / "samples.csv").read_text().splitlines()[0].split(",")
+    identity, columns = (out / "samples.csv").read_text().splitlines()[:2]
+    assert identity.startswith("# spec sha256=")
+    header = columns.split(",")
     assert header[:6] == [
         "case",
         "rope.axial_stiffness",
@@ -78,6 +81,8 @@ def test_files_and_summary(serial):
         "error",
     ]
     assert "peak_sheave_tension" in header and "dynamic_factor" in header
+    # what an interrupted command counts its kept rows with
+    assert uncertainty_command._header(out / "samples.csv") == tuple(header)
     # the largest sheave tension of the first 3 s is the static one at t = 0,
     # (M/2 + rho l) g: a function of the mass alone (4 base samples estimate its total
     # index roughly; the others are exactly 0)
@@ -115,9 +120,10 @@ def test_dask_local_cluster_gives_the_same_samples(serial, short, tmp_path):
 
 def test_resume_runs_only_the_missing_samples(serial, short, tmp_path):
     lines = (serial.out / "samples.csv").read_text().splitlines(keepends=True)
-    (tmp_path / "samples.csv").write_text("".join(lines[:6]) + lines[6][:7])  # a cut row
+    assert lines[0].startswith("# spec sha256=")  # the study's identity, then the columns
+    (tmp_path / "samples.csv").write_text("".join(lines[:7]) + lines[7][:7])  # a cut row
     (tmp_path / "runs").mkdir()
-    for row in SweepTable(tmp_path / "samples.csv", tuple(lines[0].strip().split(","))).read():
+    for row in SweepTable(tmp_path / "samples.csv", tuple(lines[1].strip().split(","))).read():
         name = f"case-{int(row['case']):05d}.npz"
         (tmp_path / "runs" / name).write_bytes((serial.out / "runs" / name).read_bytes())
     with pytest.raises(Exception, match="--resume"):
@@ -125,6 +131,16 @@ def test_resume_runs_only_the_missing_samples(serial, short, tmp_path):
     resumed = run_uncertainty(short, tmp_path, workers=0, resume=True, plots=False)
     assert (resumed.ran, resumed.skipped) == (15, 5)
     assert numbers(resumed.rows) == numbers(serial.rows)
+
+
+def test_resume_with_other_distributions_is_refused_naming_the_change(serial, short, tmp_path):
+    """A resumed samples.csv of another seed (or distribution, or base case) would mix two
+    designs' samples into one band: refused, naming what changed."""
+    (tmp_path / "samples.csv").write_bytes((serial.out / "samples.csv").read_bytes())
+    (tmp_path / "samples.csv.json").write_bytes((serial.out / "samples.csv.json").read_bytes())
+    other = short.replace("uncertainty", seed=2)
+    with pytest.raises(Exception, match=r"another spec \(scenario\.uncertainty\.seed: 1 -> 2"):
+        run_uncertainty(other, tmp_path, workers=0, resume=True, plots=False)
 
 
 def test_command_runs_and_refuses_bad_input(inputs_file, tmp_path, capsys):

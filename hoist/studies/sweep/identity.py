@@ -16,6 +16,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+from hoist.core.provenance import file_sha256
 from hoist.core.schema import to_plain
 
 #: how the first line of ``sweep.csv`` starts; the hash follows it
@@ -35,21 +36,29 @@ def _flat(data: Any, key: str, out: dict[str, str]) -> None:
 
 def _file_hash(path: Path) -> str:
     try:
-        return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+        return file_sha256(Path(path))
     except OSError as exc:
         return f"unreadable ({exc.strerror})"
 
 
-def spec_identity(spec) -> dict[str, str]:
-    """The identity of ``spec`` (a :class:`~hoist.studies.sweep.spec.SweepSpec`): dotted
-    key -> JSON text of its value, for the model, every base-scenario key, each table
-    file's SHA-256, ``[fixed]`` and the swept keys."""
-    identity = {"model": json.dumps(spec.model), "swept": json.dumps(list(spec.swept_keys))}
+def scenario_identity(scenario, model: str) -> dict[str, str]:
+    """What a run of ``scenario`` by ``model`` depends on: dotted key -> JSON text of its
+    value, for the model, every scenario key and each table file's SHA-256 (the identity
+    of an uncertainty study's ``samples.csv``; a sweep adds its own keys)."""
+    identity = {"model": json.dumps(model)}
     plain: dict[str, str] = {}
-    _flat(to_plain(spec.base), "", plain)
+    _flat(to_plain(scenario), "", plain)
     identity.update({f"scenario.{k}": v for k, v in plain.items()})
-    for path in spec.base.input_files():
+    for path in scenario.input_files():
         identity[f"file {path}"] = json.dumps(_file_hash(path))
+    return identity
+
+
+def spec_identity(spec) -> dict[str, str]:
+    """The identity of ``spec`` (a :class:`~hoist.studies.sweep.spec.SweepSpec`):
+    :func:`scenario_identity` of its base scenario, ``[fixed]`` and the swept keys."""
+    identity = scenario_identity(spec.base, spec.model)
+    identity["swept"] = json.dumps(list(spec.swept_keys))
     identity.update(
         {f"fixed.{k}": json.dumps(v, sort_keys=True, default=str) for k, v in spec.fixed.items()}
     )

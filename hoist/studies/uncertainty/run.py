@@ -5,8 +5,9 @@ then every sample of the design as a sweep case, and writes into the output fold
 
 - ``samples.csv``: one row per sample as it finishes (the sweep table's columns: the
   sampled keys, ``status``, ``error``, ``peak_u1``, ..., then the scalar outputs of
-  :data:`~hoist.studies.uncertainty.statistics.SCALAR_OUTPUTS`); ``--resume`` skips
-  the samples that have a row;
+  :data:`~hoist.studies.uncertainty.statistics.SCALAR_OUTPUTS`), headed by the study's
+  identity like a sweep's (``samples.csv.json``); ``--resume`` skips the samples that
+  have a row, and refuses a folder another scenario or model wrote;
 - ``runs/case-NNNNN.npz``: each sample's channels on the band grid (written before its
   row, so a row always has its file) and ``nominal.npz``;
 - ``bands.csv``: per channel, the nominal run and the mean, std, 2.5 % and 97.5 % over
@@ -33,6 +34,7 @@ from hoist.core.channels import COMPARED_CHANNELS
 from hoist.core.errors import HoistError, SimulationError
 from hoist.core.files import atomic_open, atomic_paths, check_writable_folder, write_text
 from hoist.core.scenario import Scenario
+from hoist.studies.sweep.identity import scenario_identity
 from hoist.studies.sweep.run import run_case, run_cases
 from hoist.studies.sweep.spec import Case
 from hoist.studies.sweep.table import RESULT_COLUMNS, SweepTable
@@ -155,7 +157,10 @@ def run_uncertainty(
     out = check_writable_folder(out, "--out")
     keys = tuple(design.values)
     cases = [Case(i, design.sample(i), design.scenario(i)) for i in range(design.runs)]
-    table = SweepTable(out / "samples.csv", ("case", *keys, *RESULT_COLUMNS, *EXTRA_COLUMNS))
+    columns = ("case", *keys, *RESULT_COLUMNS, *EXTRA_COLUMNS)
+    # the scenario (its [uncertainty] included) and the model: a resume with other
+    # distributions, seed or base case is refused, not mixed into these samples
+    table = SweepTable(out / "samples.csv", columns, scenario_identity(scenario, model))
     if (out / "samples.csv").is_file() and not resume:
         raise HoistError(f"--out: {table.path} exists; pass --resume to continue, or remove it")
     started = time.perf_counter()
