@@ -38,11 +38,14 @@ axial forces applied at the segments' actual end points.
 
 from __future__ import annotations
 
+from collections import deque
 from itertools import chain
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.linalg import splu
+from scipy.linalg import cholesky_banded
+from scipy.linalg.lapack import dpbtrs
+from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from hoist.core import interrupt
 from hoist.core.errors import HoistError
@@ -63,6 +66,8 @@ STIFFNESS_WEIGHT = 0.25
 COMPONENTS = 5
 #: flattens one level of nesting (the per-body state tuples into one float stream)
 _flat = chain.from_iterable
+#: runs an iterator of engine calls for their effect (a loop without Python frames)
+_consume = deque(maxlen=0).extend
 #: the sheave's direction for the top springs (the anchors' "axis"), one row per rope
 _VERTICAL = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0]])
 
@@ -113,6 +118,32 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
     out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
     return out
+
+
+class _BandedCholesky:
+    """Solves with a sparse symmetric positive definite matrix by banded Cholesky.
+
+    The chain's matrix is banded once its dofs are renumbered by reverse Cuthill-McKee
+    (the two ropes hang from the lever as one path of segments), so LAPACK's band
+    solve (dpbtrs, about 4 n kd flops) replaces a general sparse LU solve.
+    """
+
+    def __init__(self, A: sp.spmatrix):
+        A = sp.csr_matrix(A)
+        self.order = reverse_cuthill_mckee(A, symmetric_mode=True)
+        P = A[self.order][:, self.order].tocoo()
+        upper = P.row <= P.col
+        rows, cols, vals = P.row[upper], P.col[upper], P.data[upper]
+        width = int((cols - rows).max())
+        band = np.zeros((width + 1, A.shape[0]))
+        band[width + rows - cols, cols] = vals
+        self.band = cholesky_banded(band, lower=False)
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        x = dpbtrs(self.band, rhs[self.order], lower=0)[0]
+        out = np.empty_like(x)
+        out[self.order] = x
+        return out
 
 
 class _Scene:
@@ -371,7 +402,7 @@ class _Scene:
         self.mass_diagonal, self.lever_coupling = M.diagonal(), mass[0][0, 1]
         self.stiffness, self.damping, self.gain = stiffness, damping, gain
         self.index = index
-        self.factor = splu(A)
+        self.factor = _BandedCholesky(A)
         # The top span's axial gain changes every step with "exact": its row of B is the
         # unit vector of the top segment's axial dof, so the change is a diagonal term
         # h (gain - base) there, one per rope, solved by the Woodbury identity with the
@@ -420,6 +451,7 @@ class _Scene:
         self.bottom_of[self.upper[inner]] = bushings[inner]
         self.bottom_of = self.bottom_of[2:]
         self.body_ids = self.bodies[0] + self.bodies[1]
+        self._plan_spread(len(lower), self.M.shape[0])
 
     def _state(self, top_point):
         """Generalized velocities, deflections and the body geometry of the current state.
@@ -510,47 +542,70 @@ class _Scene:
         return z - self.top_columns @ np.array([(d * y0 - b * y1) / det, (a * y1 - c * y0) / det])
 
     def _apply(self, forces: np.ndarray, correction: np.ndarray, geometry) -> None:
-        """Apply the bushing forces at the segments' end points, the moments as torques."""
+        """Apply the bushing forces at the segments' end points, the moments as torques.
+
+        ``forces`` per deflection, ``correction`` the implicit pendulum torques per dof;
+        :meth:`_plan_spread` maps them to the forces on each body's top and bottom end
+        and its torque.
+        """
         pb, c = self.pb, self.client
         _, _, _, _, top, bottom = geometry
-        f = forces.reshape(-1, COMPONENTS)
-        # force and moment of each bushing on the top end of its lower segment; the upper
-        # segment gets their opposites
-        on_lower = np.empty((len(f), 3))
-        on_lower[:, 0] = -f[:, 1]
-        on_lower[:, 1] = -f[:, 2]
-        on_lower[:, 2] = f[:, 0]
-        moment = np.zeros((len(f), 3))
-        moment[:, 0] = f[:, 4]
-        moment[:, 1] = -f[:, 3]
-        force_top, torque = on_lower[self.top_of], moment[self.top_of]
-        torque[2:] -= moment[self.bottom_of]
-        # implicit part of the pendulum torque: generalized forces on tilt x -> torque y,
-        # on tilt y -> torque -x
-        torque[:, 1] += correction[self.tilt_dofs[:, 0]]
-        torque[:, 0] -= correction[self.tilt_dofs[:, 1]]
+        count = len(self.top_of)
+        loads = (self.spread @ np.concatenate((forces, correction))).reshape(-1, 3).tolist()
+        force_top, force_bottom, torque = loads[:count], loads[count:-count], loads[-count:]
+        top, bottom = top.tolist(), bottom[2:].tolist()
         frame = pb.WORLD_FRAME
         for i in range(2):
-            pb.applyExternalForce(
-                self.hoist, 2 + i, force_top[i].tolist(), top[i].tolist(), frame, c
-            )
-            pb.applyExternalTorque(self.hoist, 2 + i, torque[i].tolist(), frame, c)
+            pb.applyExternalForce(self.hoist, 2 + i, force_top[i], top[i], frame, c)
+            pb.applyExternalTorque(self.hoist, 2 + i, torque[i], frame, c)
         # the free segments: applied at the two end points (not as the equivalent force
         # and torque at the centre, whose rounding seeds lateral modes that exact
-        # symmetry keeps at zero)
+        # symmetry keeps at zero); per body top, bottom, torque, the order of the sums
+        body, link, frames, clients = self.body_ids, self.links, self.frames, self.clients
         apply_force, apply_torque = pb.applyExternalForce, pb.applyExternalTorque
-        for body, f_top, p_top, f_bottom, p_bottom, t_b in zip(
-            self.body_ids,
-            force_top[2:].tolist(),
-            top[2:].tolist(),
-            (-on_lower[self.bottom_of]).tolist(),
-            bottom[2:].tolist(),
-            torque[2:].tolist(),
-            strict=True,
-        ):
-            apply_force(body, -1, f_top, p_top, frame, c)
-            apply_force(body, -1, f_bottom, p_bottom, frame, c)
-            apply_torque(body, -1, t_b, frame, c)
+        _consume(map(apply_force, body, link, force_top[2:], top[2:], frames, clients))
+        _consume(map(apply_force, body, link, force_bottom, bottom, frames, clients))
+        _consume(map(apply_torque, body, link, torque[2:], frames, clients))
+
+    def _plan_spread(self, bushings: int, dofs: int) -> None:
+        """The map from (forces per deflection, pendulum torques per dof) to the loads.
+
+        Rows, three per body: the force on each body's top end (the bushing above it
+        acting on its lower segment), on each free segment's bottom end (the opposite
+        of the bushing below), and each body's torque (the bending moments of the
+        bushings above and below and the implicit pendulum torque: generalized forces
+        on tilt x -> torque y, on tilt y -> torque -x). All entries are +-1, each row
+        sums at most three terms, top bushing first, as the forces were summed before.
+        """
+        count = len(self.top_of)
+        rows, cols, vals = [], [], []
+
+        def add(row, col, val):
+            rows.extend(row)
+            cols.extend(col)
+            vals.extend(np.broadcast_to(val, len(row)))
+
+        body = np.arange(count)
+        top, bottom = COMPONENTS * self.top_of, COMPONENTS * self.bottom_of
+        free = np.arange(count - 2)
+        block_bottom, block_torque = 3 * count, 3 * (2 * count - 2)
+        # force on the top end: (-lateral x, -lateral y, axial)
+        for axis, (component, sign) in enumerate(((1, -1.0), (2, -1.0), (0, 1.0))):
+            add(3 * body + axis, top + component, sign)
+            add(block_bottom + 3 * free + axis, bottom + component, -sign)
+        # torque x: bending y above, minus bending y below, minus the tilt-y correction
+        add(block_torque + 3 * body, top + 4, 1.0)
+        add(block_torque + 3 * (free + 2), bottom + 4, -1.0)
+        add(block_torque + 3 * body, COMPONENTS * bushings + self.tilt_dofs[:, 1], -1.0)
+        # torque y: minus bending x above, plus bending x below, plus the tilt-x correction
+        add(block_torque + 3 * body + 1, top + 3, -1.0)
+        add(block_torque + 3 * (free + 2) + 1, bottom + 3, 1.0)
+        add(block_torque + 3 * body + 1, COMPONENTS * bushings + self.tilt_dofs[:, 0], 1.0)
+        shape = (block_torque + 3 * count, COMPONENTS * bushings + dofs)
+        self.spread = sp.csr_matrix((vals, (rows, cols)), shape=shape)
+        others = count - 2
+        self.links, self.frames = [-1] * others, [self.pb.WORLD_FRAME] * others
+        self.clients = [self.client] * others
 
     def _lower_end(self, rope: int, c: int, v: np.ndarray, geometry) -> tuple[float, float]:
         """Depth (m) and axial speed (m/s) of the lower end of segment c (0-based).
