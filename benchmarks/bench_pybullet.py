@@ -113,8 +113,33 @@ def paper_rows(quick: bool) -> list[dict]:
             name, line = name + " at 5 ms", command + " --time-step 0.005"
         target = f"wall <= {TARGET_WALL_S:g} s, u1 <= {100 * TARGET_U1:g} %"
         met = wall <= TARGET_WALL_S and errors["u1"] <= TARGET_U1
-        rows.append(row(name, line, wall, cpu, accuracy, target, met))
+        reason = "" if met else missed(case, result, wall, cpu, errors["u1"], own["u1"], exudyn)
+        rows.append(row(name, line, wall, cpu, accuracy, target, met, reason=reason))
     return rows
+
+
+def missed(case, result, wall, cpu, error, own, chain) -> str:
+    """Why the full case misses its target, from this run's figures: ``error`` u1
+    against Galerkin, ``own`` against the same chain converged in h, ``chain`` that
+    chain's own distance to Galerkin."""
+    why = []
+    if error > TARGET_U1:
+        why.append(
+            f"u1 {100 * error:.3f} % > {100 * TARGET_U1:g} %: the same chain converged in h "
+            f"is itself {100 * chain:.3f} % from Galerkin (its dx error) and this run "
+            f"{100 * own:.3f} % from that chain; the former 0.14 % was this backend's "
+            "first-order time error cancelling part of the chain's own (removed: second "
+            "order in h, row below)"
+        )
+    if wall > TARGET_WALL_S:
+        steps = result.meta["steps"]
+        why.append(
+            f"{wall:.0f} s wall ({cpu:.0f} s CPU) for {steps} steps of "
+            f"{1e3 * case.lumped.time_step:g} ms, {1e3 * cpu / steps:.2f} ms CPU per step, "
+            "most of it PyBullet's per-body calls (two state reads and three loads per "
+            "free segment per step: PyBullet has no batched call for base states)"
+        )
+    return "; ".join(why)
 
 
 def order_row() -> dict:

@@ -32,8 +32,14 @@ lags by h / 2, an added mass C h / 2 and a frequency error mu omega^2 h / 4, fir
 in h (the lateral rows keep plain backward Euler, first order: with the correction
 there too, the paper's 1 m start diverged in the lateral motion within 1.3 s). So the
 axial motion is second order in h. The lever end segments are linearized about
-their pivots; the tension's pendulum (geometric) stiffness stays explicit, through the
-axial forces applied at the segments' actual end points.
+their pivots. The tension's pendulum (geometric) stiffness acts through the axial forces
+applied at the segments' tilted end points; the solve includes that torque, with the
+tension of the step before, and PyBullet is made to apply exactly it (the torque of the
+rest of the forces is taken off), plus its Newmark correction with the static tension.
+A solve that leaves it out computes the stiff bushing forces for a motion PyBullet does
+not make: the tilts then grow step by step, alternating in sign, once the tension
+exceeds a limit that falls as 1 / h^2 (2 m segments at 5 ms under the paper's
+conveyance, or any seed of lateral motion at 10 ms undamped).
 """
 
 from __future__ import annotations
@@ -391,6 +397,10 @@ class _Scene:
                 geometric[free[:, 3]] += (tension[:-1] + tension[1:]) * half
                 geometric[free[:, 4]] += (tension[:-1] + tension[1:]) * half
         self.geometric = geometric
+        # the pendulum's tension until a step has computed the forces: the static one
+        self.tension = np.concatenate(
+            [self.model.ropes[i].static_tension[: self.released[i]] for i in range(2)]
+        )
         M = sp.block_diag([mass[0], sp.diags(masses)], format="csr")
         stiffness, damping = np.array(gains_k), np.array(gains_c)
         gain = self.h * STIFFNESS_WEIGHT * stiffness + damping
@@ -452,6 +462,8 @@ class _Scene:
         self.bottom_of = self.bottom_of[2:]
         self.body_ids = self.bodies[0] + self.bodies[1]
         self._plan_spread(len(lower), self.M.shape[0])
+        self.pendulum_arm = np.full(count, 0.5 * self.dx)
+        self.pendulum_arm[:2] = self.dx
 
     def _state(self, top_point):
         """Generalized velocities, deflections and the body geometry of the current state.
@@ -497,7 +509,9 @@ class _Scene:
         geometry = (end_point, end_rate, pos, axis, top, bottom)
         return v, s.ravel(), geometry
 
-    def _bushing_forces(self, k: int, v0: np.ndarray, s0: np.ndarray) -> np.ndarray:
+    def _bushing_forces(
+        self, k: int, v0: np.ndarray, s0: np.ndarray, axis: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Linearly-implicit bushing forces over the step t_k -> t_(k+1), per deflection.
 
         Centred at t_k: the stiffness on (s_(k-1) + 2 s_k + s_(k+1)) / 4, the damping on
@@ -524,10 +538,31 @@ class _Scene:
         momentum = self.mass_diagonal * v0
         momentum[:2] += self.lever_coupling * v0[1::-1]
         rhs = momentum + h * (self.gravity - self.transpose @ known + geometric * v0)
+        # the pendulum torques PyBullet will apply through the axial forces at the end
+        # points, with the axial forces of the step before: without them the implicit
+        # forces are computed for a motion PyBullet does not make (see _pendulum)
+        rhs[self.tilt_dofs] += h * self._pendulum(self.tension, axis)
         v1 = self._solve(rhs, h * (gain[top] - self.base_gain))
         forces = known + gain * (B @ v1)
         self.top_force = forces[top].tolist()
-        return forces, -geometric * (v1 - v0)
+        correction = -geometric * (v1 - v0)
+        # PyBullet's pendulum torques from the forces at the end points, made those of
+        # the tension the solve assumed (the rest of the forces' torque removed)
+        tension = forces[::COMPONENTS]
+        correction[self.tilt_dofs] += self._pendulum(self.tension - tension, axis)
+        self.tension = tension
+        return forces, correction
+
+    def _pendulum(self, tension: np.ndarray, axis: np.ndarray) -> np.ndarray:
+        """Generalized tilt torques of the bushings' axial forces, N m, (bodies, 2).
+
+        PyBullet applies the axial forces (vertical) at the segments' tilted end points:
+        a torque -(arm * tension) * axis_xy on each body's tilts (arm dx about an end
+        segment's pivot, dx / 2 about a free segment's centre from either end).
+        """
+        load = tension[self.top_of]
+        load[2:] += tension[self.bottom_of]
+        return -(self.pendulum_arm * load)[:, None] * axis[:, :2]
 
     def _solve(self, rhs: np.ndarray, change: np.ndarray) -> np.ndarray:
         """(A + sum_i change_i e_i e_i^T)^-1 rhs, e_i the top segments' axial dofs."""
@@ -687,7 +722,7 @@ class _Scene:
                     self._layout()
                     v, s, geometry = self._state(self.now_point[k])
                 previous_rate = end_rate.copy()
-                self._apply(*self._bushing_forces(k, v, s), geometry)
+                self._apply(*self._bushing_forces(k, v, s, geometry[3]), geometry)
                 if sampled:
                     record.top_tension[-1] = (self.top_force[0], self.top_force[1])
                     waiting = True

@@ -45,20 +45,30 @@ def short_trip(excitation=None, travel=20.0, backend="pybullet"):
     return scenario.replace("lumped", backend=backend, segment_length=1.0, time_step=0.002)
 
 
-def free_vibration(scenario, kick=0.01):
-    """End depths of the chain after the conveyance is given ``kick`` m/s, shape (n, 2)."""
+def kicked(scenario, kick):
+    """The model and run record of ``scenario`` after ``kick(scene, client)`` at t = 0."""
     from hoist.lumped.pybullet_backend import _Scene
 
     model = build_model(scenario)
     client = pb.connect(pb.DIRECT)
     try:
         scene = _Scene(pb, client, model)
-        position, speed = pb.getJointState(scene.hoist, 0, physicsClientId=client)[:2]
-        pb.resetJointState(scene.hoist, 0, position, speed - kick, physicsClientId=client)
+        kick(scene, client)
         record = RunRecord()
         scene.integrate(record, None, interrupt.StopFlag())
     finally:
         pb.disconnect(client)
+    return model, record
+
+
+def free_vibration(scenario, kick=0.01):
+    """End depths of the chain after the conveyance is given ``kick`` m/s, shape (n, 2)."""
+
+    def push(scene, client):
+        position, speed = pb.getJointState(scene.hoist, 0, physicsClientId=client)[:2]
+        pb.resetJointState(scene.hoist, 0, position, speed - kick, physicsClientId=client)
+
+    model, record = kicked(scenario, push)
     return model, np.array(record.end_depth)
 
 
@@ -108,6 +118,33 @@ def test_undamped_chain_keeps_its_energy_at_a_large_step():
     first, last = np.abs(swing[: len(swing) // 4]).max(), np.abs(swing[-len(swing) // 4 :]).max()
     change = abs(last / first - 1)
     assert change < 0.01, f"amplitude {first:.4e} -> {last:.4e} m, change {change:.2e}, tol 0.01"
+
+
+def test_short_segments_stay_stable_at_a_large_step():
+    """2 m segments at 5 ms under the conveyance's tension, every free segment given a
+    tilt rate of 0.01 rad/s (alternating). PyBullet applies the axial forces at the
+    tilted end points, a pendulum torque -T dx/2 per end; the implicit solve predicts it.
+    Without it the solve computed the stiff bushing forces for a motion PyBullet did not
+    make: the tilts grew 1.19 times per step, alternating in sign, and the run blew up
+    (the threshold is the tension: 12 m of 2 m segments were stable below a conveyance
+    of about 61 t at 5 ms, 97 t at 4 ms, 410 t at 2 ms, M h^2 nearly constant; the
+    paper's 66.5 t lowering at 1 m/s^2 carries 10 % less, so it diverged only once it
+    stopped accelerating)."""
+    scenario = hang(length=12.0, t_end=1.0, time_step=0.005, segment_length=2.0)
+
+    def tilt(scene, client):
+        for j, body in enumerate(scene.bodies[0] + scene.bodies[1]):
+            spin = [0.0, 0.01 * (-1) ** j, 0.0]
+            pb.resetBaseVelocity(body, [0.0, 0.0, 0.0], spin, physicsClientId=client)
+
+    _, record = kicked(scenario, tilt)
+    lateral = np.abs(np.array(record.lateral))
+    assert np.all(np.isfinite(lateral)), "the lateral motion became non-finite"
+    early, late = lateral[: len(lateral) // 4].max(), lateral[-len(lateral) // 4 :].max()
+    assert late < 0.5 * early < 1e-4, (
+        f"lateral peak {early:.2e} m in the first quarter, {late:.2e} m in the last: "
+        "desired decaying, below 1e-4 m"
+    )
 
 
 def test_damped_chain_decays_at_the_kelvin_voigt_rate():
