@@ -577,30 +577,34 @@ class _Scene:
         return z - self.top_columns @ np.array([(d * y0 - b * y1) / det, (a * y1 - c * y0) / det])
 
     def _apply(self, forces: np.ndarray, correction: np.ndarray, geometry) -> None:
-        """Apply the bushing forces at the segments' end points, the moments as torques.
+        """Apply the bushing forces and moments to the bodies.
 
         ``forces`` per deflection, ``correction`` the implicit pendulum torques per dof;
         :meth:`_plan_spread` maps them to the forces on each body's top and bottom end
-        and its torque.
+        and its torque. An end segment gets its force at its top end point; a free
+        segment the sum of its two end forces at its centre and, in its torque, their
+        moments about the centre, summed in the order PyBullet sums the loads applied at
+        the end points (top, bottom, torque), which is the same to the last bit.
         """
         pb, c = self.pb, self.client
-        _, _, _, _, top, bottom = geometry
+        _, _, pos, _, top, bottom = geometry
         count = len(self.top_of)
-        loads = (self.spread @ np.concatenate((forces, correction))).reshape(-1, 3).tolist()
+        loads = (self.spread @ np.concatenate((forces, correction))).reshape(-1, 3)
         force_top, force_bottom, torque = loads[:count], loads[count:-count], loads[-count:]
-        top, bottom = top.tolist(), bottom[2:].tolist()
         frame = pb.WORLD_FRAME
         for i in range(2):
-            pb.applyExternalForce(self.hoist, 2 + i, force_top[i], top[i], frame, c)
-            pb.applyExternalTorque(self.hoist, 2 + i, torque[i], frame, c)
-        # the free segments: applied at the two end points (not as the equivalent force
-        # and torque at the centre, whose rounding seeds lateral modes that exact
-        # symmetry keeps at zero); per body top, bottom, torque, the order of the sums
+            pb.applyExternalForce(
+                self.hoist, 2 + i, force_top[i].tolist(), top[i].tolist(), frame, c
+            )
+            pb.applyExternalTorque(self.hoist, 2 + i, torque[i].tolist(), frame, c)
+        centre = pos[2:]
+        upper, lower = force_top[2:], force_bottom
+        moment = _cross(top[2:] - centre, upper) + _cross(bottom[2:] - centre, lower)
         body, link, frames, clients = self.body_ids, self.links, self.frames, self.clients
-        apply_force, apply_torque = pb.applyExternalForce, pb.applyExternalTorque
-        _consume(map(apply_force, body, link, force_top[2:], top[2:], frames, clients))
-        _consume(map(apply_force, body, link, force_bottom, bottom, frames, clients))
-        _consume(map(apply_torque, body, link, torque[2:], frames, clients))
+        force, centre = (upper + lower).tolist(), centre.tolist()
+        _consume(map(pb.applyExternalForce, body, link, force, centre, frames, clients))
+        torque = (moment + torque[2:]).tolist()
+        _consume(map(pb.applyExternalTorque, body, link, torque, frames, clients))
 
     def _plan_spread(self, bushings: int, dofs: int) -> None:
         """The map from (forces per deflection, pendulum torques per dof) to the loads.
