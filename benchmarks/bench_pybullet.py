@@ -136,7 +136,7 @@ def missed(case, result, wall, cpu, error, own, chain) -> str:
         why.append(
             f"{wall:.0f} s wall ({cpu:.0f} s CPU) for {steps} steps of "
             f"{1e3 * case.lumped.time_step:g} ms, {1e3 * cpu / steps:.2f} ms CPU per step, "
-            "most of it PyBullet's per-body calls (two state reads and three loads per "
+            "most of it PyBullet's per-body calls (two state reads and two loads per "
             "free segment per step: PyBullet has no batched call for base states)"
         )
     return "; ".join(why)
