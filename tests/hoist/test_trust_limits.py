@@ -158,11 +158,15 @@ def test_absurd_state_is_the_first_non_finite_or_unphysical_sample():
 
 
 @pytest.mark.pybullet
-def test_pybullet_at_5_ms_with_2_m_whole_segments_ends_as_diverged():
+def test_pybullet_at_5_ms_with_2_m_whole_segments_ends_as_diverged(monkeypatch):
     """It reached tensions near 1e13 N and was marked completed (exit 0); the chain's
-    state passes 100 times its static tension, so the run ends there as diverged."""
+    state passes 100 times its static tension, so the run ends there as diverged. The
+    backend no longer diverges there (its implicit solve now includes the pendulum
+    torques): they are left out here to recreate the run."""
     import hoist
+    from hoist.lumped.pybullet_backend import _Scene
 
+    monkeypatch.setattr(_Scene, "_pendulum", lambda self, tension, axis: 0.0 * axis[:, :2])
     scenario = S.replace("motion", initial_length=2.0).replace(
         "lumped", backend="pybullet", time_step=0.005, segment_length=2.0, top_segment="whole"
     )
