@@ -396,7 +396,8 @@ class _Scene:
             if len(free):
                 geometric[free[:, 3]] += (tension[:-1] + tension[1:]) * half
                 geometric[free[:, 4]] += (tension[:-1] + tension[1:]) * half
-        self.geometric = geometric
+        # its Newmark correction's gain h / 4 G, per dof
+        self.geometric_step = self.h * STIFFNESS_WEIGHT * geometric
         # the pendulum's tension until a step has computed the forces: the static one
         self.tension = np.concatenate(
             [self.model.ropes[i].static_tension[: self.released[i]] for i in range(2)]
@@ -417,6 +418,7 @@ class _Scene:
         # unit vector of the top segment's axial dof, so the change is a diagonal term
         # h (gain - base) there, one per rope, solved by the Woodbury identity with the
         # two columns of A^-1 below instead of a factorization per step.
+        self.top_row = np.array(self.top_row)
         self.base_gain = self.gain[self.top_row].copy()
         unit = np.zeros((dof, 2))
         unit[self.top_dof, [0, 1]] = 1.0
@@ -534,7 +536,7 @@ class _Scene:
         if self.previous_rate is not None:
             known[::COMPONENTS] -= 0.5 * C[::COMPONENTS] * (axial - self.previous_rate)
         self.previous_rate = axial
-        geometric = h * STIFFNESS_WEIGHT * self.geometric
+        geometric = self.geometric_step
         momentum = self.mass_diagonal * v0
         momentum[:2] += self.lever_coupling * v0[1::-1]
         rhs = momentum + h * (self.gravity - self.transpose @ known + geometric * v0)
