@@ -615,8 +615,8 @@ class _Scene:
         acting on its lower segment), on each free segment's bottom end (the opposite
         of the bushing below), and each body's torque (the bending moments of the
         bushings above and below and the implicit pendulum torque: generalized forces
-        on tilt x -> torque y, on tilt y -> torque -x). All entries are +-1, each row
-        sums at most three terms, top bushing first, as the forces were summed before.
+        on tilt x -> torque y, on tilt y -> torque -x). All entries are +-1 and a row sums
+        at most three terms: exact sign changes and the additions of a term-by-term sum.
         """
         count = len(self.top_of)
         rows, cols, vals = [], [], []
