@@ -32,17 +32,26 @@ lags by h / 2, an added mass C h / 2 and a frequency error mu omega^2 h / 4, fir
 in h (the lateral rows keep plain backward Euler, first order: with the correction
 there too, the paper's 1 m start diverged in the lateral motion within 1.3 s). So the
 axial motion is second order in h. The lever end segments are linearized about
-their pivots; the tension's pendulum (geometric) stiffness stays explicit, through the
-axial forces applied at the segments' actual end points.
+their pivots. The tension's pendulum (geometric) stiffness acts through the axial forces
+applied at the segments' tilted end points; the solve includes that torque, with the
+tension of the step before, and PyBullet is made to apply exactly it (the torque of the
+rest of the forces is taken off), plus its Newmark correction with the static tension.
+A solve that leaves it out computes the stiff bushing forces for a motion PyBullet does
+not make: the tilts then grow step by step, alternating in sign, once the tension
+exceeds a limit that falls as 1 / h^2 (2 m segments at 5 ms under the paper's
+conveyance, or any seed of lateral motion at 10 ms undamped).
 """
 
 from __future__ import annotations
 
+from collections import deque
 from itertools import chain
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.linalg import splu
+from scipy.linalg import cholesky_banded
+from scipy.linalg.lapack import dpbtrs
+from scipy.sparse.csgraph import reverse_cuthill_mckee
 
 from hoist.core import interrupt
 from hoist.core.errors import HoistError
@@ -63,6 +72,8 @@ STIFFNESS_WEIGHT = 0.25
 COMPONENTS = 5
 #: flattens one level of nesting (the per-body state tuples into one float stream)
 _flat = chain.from_iterable
+#: runs an iterator of engine calls for their effect (a loop without Python frames)
+_consume = deque(maxlen=0).extend
 #: the sheave's direction for the top springs (the anchors' "axis"), one row per rope
 _VERTICAL = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 1.0]])
 
@@ -113,6 +124,32 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
     out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
     return out
+
+
+class _BandedCholesky:
+    """Solves with a sparse symmetric positive definite matrix by banded Cholesky.
+
+    The chain's matrix is banded once its dofs are renumbered by reverse Cuthill-McKee
+    (the two ropes hang from the lever as one path of segments), so LAPACK's band
+    solve (dpbtrs, about 4 n kd flops) replaces a general sparse LU solve.
+    """
+
+    def __init__(self, A: sp.spmatrix):
+        A = sp.csr_matrix(A)
+        self.order = reverse_cuthill_mckee(A, symmetric_mode=True)
+        P = A[self.order][:, self.order].tocoo()
+        upper = P.row <= P.col
+        rows, cols, vals = P.row[upper], P.col[upper], P.data[upper]
+        width = int((cols - rows).max())
+        band = np.zeros((width + 1, A.shape[0]))
+        band[width + rows - cols, cols] = vals
+        self.band = cholesky_banded(band, lower=False)
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        x = dpbtrs(self.band, rhs[self.order], lower=0)[0]
+        out = np.empty_like(x)
+        out[self.order] = x
+        return out
 
 
 class _Scene:
@@ -359,7 +396,12 @@ class _Scene:
             if len(free):
                 geometric[free[:, 3]] += (tension[:-1] + tension[1:]) * half
                 geometric[free[:, 4]] += (tension[:-1] + tension[1:]) * half
-        self.geometric = geometric
+        # its Newmark correction's gain h / 4 G, per dof
+        self.geometric_step = self.h * STIFFNESS_WEIGHT * geometric
+        # the pendulum's tension until a step has computed the forces: the static one
+        self.tension = np.concatenate(
+            [self.model.ropes[i].static_tension[: self.released[i]] for i in range(2)]
+        )
         M = sp.block_diag([mass[0], sp.diags(masses)], format="csr")
         stiffness, damping = np.array(gains_k), np.array(gains_c)
         gain = self.h * STIFFNESS_WEIGHT * stiffness + damping
@@ -371,11 +413,12 @@ class _Scene:
         self.mass_diagonal, self.lever_coupling = M.diagonal(), mass[0][0, 1]
         self.stiffness, self.damping, self.gain = stiffness, damping, gain
         self.index = index
-        self.factor = splu(A)
+        self.factor = _BandedCholesky(A)
         # The top span's axial gain changes every step with "exact": its row of B is the
         # unit vector of the top segment's axial dof, so the change is a diagonal term
         # h (gain - base) there, one per rope, solved by the Woodbury identity with the
         # two columns of A^-1 below instead of a factorization per step.
+        self.top_row = np.array(self.top_row)
         self.base_gain = self.gain[self.top_row].copy()
         unit = np.zeros((dof, 2))
         unit[self.top_dof, [0, 1]] = 1.0
@@ -420,6 +463,9 @@ class _Scene:
         self.bottom_of[self.upper[inner]] = bushings[inner]
         self.bottom_of = self.bottom_of[2:]
         self.body_ids = self.bodies[0] + self.bodies[1]
+        self._plan_spread(len(lower), self.M.shape[0])
+        self.pendulum_arm = np.full(count, 0.5 * self.dx)
+        self.pendulum_arm[:2] = self.dx
 
     def _state(self, top_point):
         """Generalized velocities, deflections and the body geometry of the current state.
@@ -465,7 +511,9 @@ class _Scene:
         geometry = (end_point, end_rate, pos, axis, top, bottom)
         return v, s.ravel(), geometry
 
-    def _bushing_forces(self, k: int, v0: np.ndarray, s0: np.ndarray) -> np.ndarray:
+    def _bushing_forces(
+        self, k: int, v0: np.ndarray, s0: np.ndarray, axis: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Linearly-implicit bushing forces over the step t_k -> t_(k+1), per deflection.
 
         Centred at t_k: the stiffness on (s_(k-1) + 2 s_k + s_(k+1)) / 4, the damping on
@@ -488,14 +536,35 @@ class _Scene:
         if self.previous_rate is not None:
             known[::COMPONENTS] -= 0.5 * C[::COMPONENTS] * (axial - self.previous_rate)
         self.previous_rate = axial
-        geometric = h * STIFFNESS_WEIGHT * self.geometric
+        geometric = self.geometric_step
         momentum = self.mass_diagonal * v0
         momentum[:2] += self.lever_coupling * v0[1::-1]
         rhs = momentum + h * (self.gravity - self.transpose @ known + geometric * v0)
+        # the pendulum torques PyBullet will apply through the axial forces at the end
+        # points, with the axial forces of the step before: without them the implicit
+        # forces are computed for a motion PyBullet does not make (see _pendulum)
+        rhs[self.tilt_dofs] += h * self._pendulum(self.tension, axis)
         v1 = self._solve(rhs, h * (gain[top] - self.base_gain))
         forces = known + gain * (B @ v1)
         self.top_force = forces[top].tolist()
-        return forces, -geometric * (v1 - v0)
+        correction = -geometric * (v1 - v0)
+        # PyBullet's pendulum torques from the forces at the end points, made those of
+        # the tension the solve assumed (the rest of the forces' torque removed)
+        tension = forces[::COMPONENTS]
+        correction[self.tilt_dofs] += self._pendulum(self.tension - tension, axis)
+        self.tension = tension
+        return forces, correction
+
+    def _pendulum(self, tension: np.ndarray, axis: np.ndarray) -> np.ndarray:
+        """Generalized tilt torques of the bushings' axial forces, N m, (bodies, 2).
+
+        PyBullet applies the axial forces (vertical) at the segments' tilted end points:
+        a torque -(arm * tension) * axis_xy on each body's tilts (arm dx about an end
+        segment's pivot, dx / 2 about a free segment's centre from either end).
+        """
+        load = tension[self.top_of]
+        load[2:] += tension[self.bottom_of]
+        return -(self.pendulum_arm * load)[:, None] * axis[:, :2]
 
     def _solve(self, rhs: np.ndarray, change: np.ndarray) -> np.ndarray:
         """(A + sum_i change_i e_i e_i^T)^-1 rhs, e_i the top segments' axial dofs."""
@@ -510,47 +579,74 @@ class _Scene:
         return z - self.top_columns @ np.array([(d * y0 - b * y1) / det, (a * y1 - c * y0) / det])
 
     def _apply(self, forces: np.ndarray, correction: np.ndarray, geometry) -> None:
-        """Apply the bushing forces at the segments' end points, the moments as torques."""
+        """Apply the bushing forces and moments to the bodies.
+
+        ``forces`` per deflection, ``correction`` the implicit pendulum torques per dof;
+        :meth:`_plan_spread` maps them to the forces on each body's top and bottom end
+        and its torque. An end segment gets its force at its top end point; a free
+        segment the sum of its two end forces at its centre and, in its torque, their
+        moments about the centre, summed in the order PyBullet sums the loads applied at
+        the end points (top, bottom, torque), which is the same to the last bit.
+        """
         pb, c = self.pb, self.client
-        _, _, _, _, top, bottom = geometry
-        f = forces.reshape(-1, COMPONENTS)
-        # force and moment of each bushing on the top end of its lower segment; the upper
-        # segment gets their opposites
-        on_lower = np.empty((len(f), 3))
-        on_lower[:, 0] = -f[:, 1]
-        on_lower[:, 1] = -f[:, 2]
-        on_lower[:, 2] = f[:, 0]
-        moment = np.zeros((len(f), 3))
-        moment[:, 0] = f[:, 4]
-        moment[:, 1] = -f[:, 3]
-        force_top, torque = on_lower[self.top_of], moment[self.top_of]
-        torque[2:] -= moment[self.bottom_of]
-        # implicit part of the pendulum torque: generalized forces on tilt x -> torque y,
-        # on tilt y -> torque -x
-        torque[:, 1] += correction[self.tilt_dofs[:, 0]]
-        torque[:, 0] -= correction[self.tilt_dofs[:, 1]]
+        _, _, pos, _, top, bottom = geometry
+        count = len(self.top_of)
+        loads = (self.spread @ np.concatenate((forces, correction))).reshape(-1, 3)
+        force_top, force_bottom, torque = loads[:count], loads[count:-count], loads[-count:]
         frame = pb.WORLD_FRAME
         for i in range(2):
             pb.applyExternalForce(
                 self.hoist, 2 + i, force_top[i].tolist(), top[i].tolist(), frame, c
             )
             pb.applyExternalTorque(self.hoist, 2 + i, torque[i].tolist(), frame, c)
-        # the free segments: applied at the two end points (not as the equivalent force
-        # and torque at the centre, whose rounding seeds lateral modes that exact
-        # symmetry keeps at zero)
-        apply_force, apply_torque = pb.applyExternalForce, pb.applyExternalTorque
-        for body, f_top, p_top, f_bottom, p_bottom, t_b in zip(
-            self.body_ids,
-            force_top[2:].tolist(),
-            top[2:].tolist(),
-            (-on_lower[self.bottom_of]).tolist(),
-            bottom[2:].tolist(),
-            torque[2:].tolist(),
-            strict=True,
-        ):
-            apply_force(body, -1, f_top, p_top, frame, c)
-            apply_force(body, -1, f_bottom, p_bottom, frame, c)
-            apply_torque(body, -1, t_b, frame, c)
+        centre = pos[2:]
+        upper, lower = force_top[2:], force_bottom
+        moment = _cross(top[2:] - centre, upper) + _cross(bottom[2:] - centre, lower)
+        body, link, frames, clients = self.body_ids, self.links, self.frames, self.clients
+        force, centre = (upper + lower).tolist(), centre.tolist()
+        _consume(map(pb.applyExternalForce, body, link, force, centre, frames, clients))
+        torque = (moment + torque[2:]).tolist()
+        _consume(map(pb.applyExternalTorque, body, link, torque, frames, clients))
+
+    def _plan_spread(self, bushings: int, dofs: int) -> None:
+        """The map from (forces per deflection, pendulum torques per dof) to the loads.
+
+        Rows, three per body: the force on each body's top end (the bushing above it
+        acting on its lower segment), on each free segment's bottom end (the opposite
+        of the bushing below), and each body's torque (the bending moments of the
+        bushings above and below and the implicit pendulum torque: generalized forces
+        on tilt x -> torque y, on tilt y -> torque -x). All entries are +-1 and a row sums
+        at most three terms: exact sign changes and the additions of a term-by-term sum.
+        """
+        count = len(self.top_of)
+        rows, cols, vals = [], [], []
+
+        def add(row, col, val):
+            rows.extend(row)
+            cols.extend(col)
+            vals.extend(np.broadcast_to(val, len(row)))
+
+        body = np.arange(count)
+        top, bottom = COMPONENTS * self.top_of, COMPONENTS * self.bottom_of
+        free = np.arange(count - 2)
+        block_bottom, block_torque = 3 * count, 3 * (2 * count - 2)
+        # force on the top end: (-lateral x, -lateral y, axial)
+        for axis, (component, sign) in enumerate(((1, -1.0), (2, -1.0), (0, 1.0))):
+            add(3 * body + axis, top + component, sign)
+            add(block_bottom + 3 * free + axis, bottom + component, -sign)
+        # torque x: bending y above, minus bending y below, minus the tilt-y correction
+        add(block_torque + 3 * body, top + 4, 1.0)
+        add(block_torque + 3 * (free + 2), bottom + 4, -1.0)
+        add(block_torque + 3 * body, COMPONENTS * bushings + self.tilt_dofs[:, 1], -1.0)
+        # torque y: minus bending x above, plus bending x below, plus the tilt-x correction
+        add(block_torque + 3 * body + 1, top + 3, -1.0)
+        add(block_torque + 3 * (free + 2) + 1, bottom + 3, 1.0)
+        add(block_torque + 3 * body + 1, COMPONENTS * bushings + self.tilt_dofs[:, 0], 1.0)
+        shape = (block_torque + 3 * count, COMPONENTS * bushings + dofs)
+        self.spread = sp.csr_matrix((vals, (rows, cols)), shape=shape)
+        others = count - 2
+        self.links, self.frames = [-1] * others, [self.pb.WORLD_FRAME] * others
+        self.clients = [self.client] * others
 
     def _lower_end(self, rope: int, c: int, v: np.ndarray, geometry) -> tuple[float, float]:
         """Depth (m) and axial speed (m/s) of the lower end of segment c (0-based).
@@ -632,7 +728,7 @@ class _Scene:
                     self._layout()
                     v, s, geometry = self._state(self.now_point[k])
                 previous_rate = end_rate.copy()
-                self._apply(*self._bushing_forces(k, v, s), geometry)
+                self._apply(*self._bushing_forces(k, v, s, geometry[3]), geometry)
                 if sampled:
                     record.top_tension[-1] = (self.top_force[0], self.top_force[1])
                     waiting = True
