@@ -1439,17 +1439,17 @@ class Scenario(Section):
         """A copy with ``changes`` applied to ``section`` (or to the top level).
 
         Values are checked again, so an override gets the same errors as a file. Keys
-        changed in ``[lumped]`` count as set (:attr:`LumpedSettings.given`), as a file's,
-        and the keys never set are resolved again, so a step left to its default follows
-        a top segment changed here (as a sweep over ``lumped.top_segment`` does).
+        changed in ``[lumped]`` count as set (:attr:`LumpedSettings.given`), as a file's.
+        Nothing else is resolved again: a step resolved for the top segment at reading is
+        kept when a sweep or a script changes only the top segment (one key varied, the
+        others held), and switching backends goes through
+        :meth:`LumpedSettings.for_backend`.
         """
         if section is None:
             return dataclasses.replace(self, **changes)
         old = getattr(self, section)
         if isinstance(old, LumpedSettings):
             changes = {"given": old.given | changes.keys(), **changes}
-            new = dataclasses.replace(old, **changes)
-            return dataclasses.replace(self, lumped=new.for_backend(new.backend))
         return dataclasses.replace(self, **{section: dataclasses.replace(old, **changes)})
 
     def to_dict(self) -> dict[str, Any]:

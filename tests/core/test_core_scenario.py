@@ -645,11 +645,11 @@ def test_a_step_set_in_python_wins_like_a_files():
     assert built.lumped.for_backend("exudyn") == built.lumped
 
 
-def test_a_step_left_to_its_default_follows_a_top_segment_changed_in_python():
-    """A sweep over lumped.top_segment changes only that key: the step nobody set must
-    follow it both ways, or the whole chain would run at the exact top's 5 ms."""
-    exact = load_scenario("paper-fig6").replace("lumped", top_segment="exact")
-    whole = exact.replace("lumped", top_segment="whole")
-    assert exact.lumped.time_step == exact.lumped.exudyn.exact_time_step
-    assert whole.lumped.time_step == load_scenario("paper-fig6").lumped.time_step == 0.002
-    assert "time_step" not in whole.lumped.given
+def test_replace_holds_the_resolved_step_when_only_the_top_segment_changes():
+    """A sweep over lumped.top_segment varies that key and holds the others: the step
+    resolved at reading stays (a whole chain at 2 ms made exact runs at 2 ms), so the
+    cases differ by the top segment alone; a file or --backend resolves it afresh."""
+    whole = load_scenario("paper-fig6")
+    exact = whole.replace("lumped", top_segment="exact")
+    assert exact.lumped.time_step == whole.lumped.time_step == 0.002
+    assert exact.lumped.for_backend("exudyn").time_step == exact.lumped.exudyn.exact_time_step

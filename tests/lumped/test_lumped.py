@@ -129,7 +129,9 @@ def test_bad_settings_name_the_key(section, changes, key):
 def test_a_default_step_that_misses_the_samples_says_it_was_the_default():
     """The exact top's 5 ms default against 2 ms samples: the file never set the step, so
     the message must say where 0.005 s came from."""
-    scenario = short_trip().replace("lumped", top_segment="exact").replace("output", dt=0.002)
+    exact = short_trip(top_segment="exact")
+    # resolved as a file with only top_segment = "exact" and 2 ms samples would be
+    scenario = exact.replace(lumped=exact.lumped.for_backend("exudyn")).replace("output", dt=0.002)
     with pytest.raises(ScenarioError, match=r"0.005 s \(the default for this backend") as info:
         lumped.simulate(scenario)
     assert info.value.key == "lumped.time_step"

@@ -94,11 +94,7 @@ def measured_frequency(t, signal):
 
 
 def test_free_vibration_frequency_matches_the_chain_eigen_solution():
-    scenario = (
-        hang(length=20.0, t_end=2.0, time_step=0.001, output=None)
-        if False
-        else hang(length=20.0, t_end=2.0, time_step=0.001)
-    )
+    scenario = hang(length=20.0, t_end=2.0, time_step=0.001)
     model, depth = free_vibration(scenario.replace("rope", damping=0.0))
     actual = measured_frequency(model.output_times, depth[:, 0])
     desired = chain_frequency(model)
