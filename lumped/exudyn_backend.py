@@ -54,6 +54,10 @@ SPECTRAL_RADIUS = 0.8
 #: relative change of the exact span's stiffness EA / f after which the Newton matrix is
 #: refreshed (see _StepControl._drive)
 JACOBIAN_DRIFT = 0.05
+#: segments per block node and object (see the module docstring); the residual costs
+#: less per segment in larger blocks, a Jacobian of a connector to a block (the top
+#: spring) grows with the square of the block
+BLOCK_SEGMENTS = 64
 #: simulated seconds between progress callbacks
 PROGRESS_INTERVAL = 0.5
 
@@ -71,22 +75,97 @@ def import_exudyn():
 
 
 @dataclass
+class _Block:
+    """One block object: the bushings that hang segments ``first`` .. ``first + size - 1``.
+
+    ``item`` is an ObjectGenericODE2 over the node holding the segment below (the rope
+    end, or the last coordinate of the block below) and this block's node; ``below`` is
+    the number of coordinates that first node contributes. ``stiffness`` and ``damping``
+    are the sparse triplets (local row, column, value) of the block's ``size`` bushings,
+    four rows each, lowest bushing first, so the first h bushings are the first 4 h rows;
+    ``rest_force`` is k dx, N. Masses are constant, so each block object carries its
+    node's segment masses from the start, wound or hanging.
+    """
+
+    item: int
+    first: int
+    size: int
+    below: int
+    stiffness: np.ndarray
+    damping: np.ndarray
+    rest_force: float
+
+    @classmethod
+    def of(cls, chain, first: int, size: int, below: int) -> _Block:
+        """The block of ``chain``'s segments ``first`` .. ``first + size - 1`` (0-based),
+        its bushing j joining local coordinates ``below - 1 + j`` and ``below + j``."""
+        lower = np.arange(below - 1, below - 1 + size)
+        upper = lower + 1
+        rows = np.column_stack([lower, upper, lower, upper]).ravel()
+        columns = np.column_stack([lower, upper, upper, lower]).ravel()
+        sign = np.tile([1.0, 1.0, -1.0, -1.0], size)
+        stiffness, damping = (
+            np.column_stack([rows, columns, value * sign])
+            for value in (chain.axial_stiffness, chain.bushing_damping)
+        )
+        rest_force = chain.axial_stiffness * chain.segment_length
+        return cls(-1, first, size, below, stiffness, damping, rest_force)
+
+    def mass_matrix(self, exu, segment_mass: float):
+        """The (sparse, diagonal) mass matrix: this block's segments; the one below is
+        its own block's (or the lever's)."""
+        size = self.below + self.size
+        local = np.arange(self.below, size)
+        mass = exu.MatrixContainer()
+        triplets = np.column_stack([local, local, np.full(self.size, segment_mass)])
+        mass.SetWithSparseMatrix(triplets, size, size, False)
+        return mass
+
+    def matrices(self, exu, released: int):
+        """Stiffness, damping and force vector with ``released`` hanging segments.
+
+        The first h = released - first bushings (0 to size) act. A bushing joining
+        segment c to the hanging segment c + 1 above it (depths y_c > y_(c+1)) has the
+        force k (y_c - y_(c+1) - dx) + d (dy_c/dt - dy_(c+1)/dt), as the
+        CoordinateSpringDamper it replaces: K q + D dq/dt - f with the rest length in
+        f, k dx on the lowest coordinate of the chain and -k dx on its top (on the
+        segments between, the two bushings' terms cancel).
+        """
+        hanging = min(max(released - self.first, 0), self.size)
+        size = self.below + self.size
+        stiffness, damping = exu.MatrixContainer(), exu.MatrixContainer()
+        stiffness.SetWithSparseMatrix(self.stiffness[: 4 * hanging], size, size, False)
+        damping.SetWithSparseMatrix(self.damping[: 4 * hanging], size, size, False)
+        force = [0.0] * size
+        if hanging:
+            force[self.below - 1] = self.rest_force
+            force[self.below - 1 + hanging] = -self.rest_force
+        return stiffness, damping, force
+
+
+@dataclass
 class _RopeItems:
     """Exudyn item numbers of one rope, and its release state.
 
-    ``nodes[c]``, ``bushings[c]`` (segment c to c + 1) and ``top_springs[c]`` (segment
-    c to the sheave) use 0-based segment indices; ``coordinate[c]`` is the ODE2 index.
-    ``captured`` and ``released_energy`` add up :meth:`~lumped.model.RopeChain.segment_energy`
-    of the captures and releases so far, J.
+    ``places[c]`` is the (node, coordinate) of segment c, ``blocks[b]`` carries the
+    bushings below the segments of block node b,
+    ``top_springs[c]`` joins segment c to the sheave (0-based segment indices);
+    ``coordinate[c]`` is the ODE2 index of segment c. ``captured`` and
+    ``released_energy`` add up :meth:`~lumped.model.RopeChain.segment_energy` of the
+    captures and releases so far, J.
     """
 
-    nodes: list[int]
-    bushings: list[int]
+    places: list[tuple[int, int]]
+    blocks: list[_Block]
     top_springs: list[int]
     released: int
     coordinate: list[int] | None = None
     captured: float = 0.0
     released_energy: float = 0.0
+
+    def block_of(self, segment: int) -> _Block:
+        """The block whose object holds the bushing from ``segment - 1`` up to ``segment``."""
+        return self.blocks[(segment - 1) // BLOCK_SEGMENTS]
 
 
 class ExudynBackend:
@@ -118,7 +197,7 @@ class ExudynBackend:
         ropes = self._build(exu.itemInterface, exu, mbs, model)
         mbs.Assemble()
         for rope in ropes:
-            rope.coordinate = [mbs.GetNodeODE2Index(n) for n in rope.nodes]
+            rope.coordinate = [mbs.GetNodeODE2Index(node) + j for node, j in rope.places]
         record = RunRecord()
         # a stop signal becomes a flag the step callback polls: raised inside Exudyn's
         # C++ loop it would abort the solve and lose the samples
@@ -157,36 +236,53 @@ class ExudynBackend:
                 nodeNumbers=ends, massMatrix=exu.MatrixContainer(end_mass), forceVector=[0.0, 0.0]
             )
         )
+        # the block objects' Jacobian is K + factor D, added by Exudyn itself once a
+        # Jacobian function is given (without one it differentiates numerically)
+        no_extra = exu.MatrixContainer()
+        no_extra.Initialize(0, 0, False)
+
+        def bushing_jacobian(mbs, t, item, q, q_t, factor, factor_t):
+            return no_extra
+
         ropes = []
         for i, chain in enumerate(model.ropes):
             released, depth, speed = initial[i]
-            nodes = [ends[i]]
-            for c in range(1, chain.segments):
-                hanging = c < released
+            start = -chain.wound_offset
+            start[:released] = depth[:released]
+            velocity = np.zeros(chain.segments)
+            velocity[:released] = speed
+            # (node, coordinate) of every segment; segment 1 is the rope end
+            where = [(ends[i], 0)]
+            blocks = []
+            for first in range(1, chain.segments, BLOCK_SEGMENTS):
+                size = min(BLOCK_SEGMENTS, chain.segments - first)
                 node = mbs.AddNode(
-                    items.Node1D(
-                        referenceCoordinates=[0.0],
-                        initialCoordinates=[depth[c] if hanging else -chain.wound_offset[c]],
-                        initialVelocities=[speed if hanging else 0.0],
+                    items.NodeGenericODE2(
+                        numberOfODE2Coordinates=size,
+                        referenceCoordinates=[0.0] * size,
+                        initialCoordinates=start[first : first + size].tolist(),
+                        initialCoordinates_t=velocity[first : first + size].tolist(),
                     )
                 )
-                mbs.AddObject(items.Mass1D(nodeNumber=node, mass=chain.segment_mass))
-                nodes.append(node)
+                below_node, below_coordinate = where[-1]
+                below = below_coordinate + 1
+                block = _Block.of(chain, first, size, below)
+                stiffness, damping, force = block.matrices(exu, released)
+                block.item = mbs.AddObject(
+                    items.ObjectGenericODE2(
+                        nodeNumbers=[below_node, node],
+                        massMatrix=block.mass_matrix(exu, chain.segment_mass),
+                        stiffnessMatrix=stiffness,
+                        dampingMatrix=damping,
+                        forceVector=force,
+                        jacobianUserFunction=bushing_jacobian,
+                    )
+                )
+                blocks.append(block)
+                where += [(node, j) for j in range(size)]
             markers = [
-                mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
-                for node in nodes
-            ]
-            bushings = [
-                mbs.AddObject(
-                    items.CoordinateSpringDamper(
-                        markerNumbers=[markers[c + 1], markers[c]],
-                        stiffness=chain.axial_stiffness,
-                        damping=chain.bushing_damping,
-                        offset=chain.segment_length,
-                        activeConnector=c + 1 < released,
-                    )
-                )
-                for c in range(len(nodes) - 1)
+                mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=j))
+                for node, j in where
             ]
             # the Ext variant has a velocity offset: the anchor moves with the sheave
             top_springs = [
@@ -198,9 +294,9 @@ class ExudynBackend:
                         activeConnector=c == released - 1,
                     )
                 )
-                for c in range(len(nodes) - 1)
+                for c in range(chain.segments - 1)
             ]
-            ropes.append(_RopeItems(nodes, bushings, top_springs, released))
+            ropes.append(_RopeItems(where, blocks, top_springs, released))
         return ropes
 
     def _settings(self, exu, model: ChainModel):
@@ -387,7 +483,7 @@ class _StepControl:
         """Segment ``released`` (0-based) leaves the sheave at t_k (see ``release_state``)."""
         mbs, rope, chain = self.mbs, self.ropes[i], self.model.ropes[i]
         c = rope.released
-        if c >= len(rope.nodes) - 1:
+        if c >= len(rope.coordinate) - 1:
             raise HoistError(f"rope {i + 1}: ran out of modelled segments at t = {self.time} s")
         below_depth, below_speed = self._fixed_state(i, c - 1, k)
         depth, speed = chain.release_state(
@@ -407,9 +503,9 @@ class _StepControl:
             data.SetODE2Coordinates(q, configuration)
             data.SetODE2Coordinates_t(v, configuration)
         mbs.SetObjectParameter(rope.top_springs[c - 1], "activeConnector", False)
-        mbs.SetObjectParameter(rope.bushings[c - 1], "activeConnector", True)
         mbs.SetObjectParameter(rope.top_springs[c], "activeConnector", True)
         rope.released = c + 1
+        self._set_bushings(rope.block_of(c), rope.released)
         self.springs[i] = rope.top_springs[c]
 
     def _capture(self, i: int, k: int) -> None:
@@ -426,10 +522,17 @@ class _StepControl:
         below_depth, _ = self._fixed_state(i, c - 1, k)
         rope.captured += self.model.ropes[i].segment_energy(below_depth, depth, speed)
         mbs.SetObjectParameter(rope.top_springs[c], "activeConnector", False)
-        mbs.SetObjectParameter(rope.bushings[c - 1], "activeConnector", False)
         mbs.SetObjectParameter(rope.top_springs[c - 1], "activeConnector", True)
         rope.released = c
+        self._set_bushings(rope.block_of(c), rope.released)
         self.springs[i] = rope.top_springs[c - 1]
+
+    def _set_bushings(self, block: _Block, released: int) -> None:
+        """Give ``block`` the bushings of a rope with ``released`` hanging segments."""
+        stiffness, damping, force = block.matrices(self.exu, released)
+        self.mbs.SetObjectParameter(block.item, "stiffnessMatrix", stiffness)
+        self.mbs.SetObjectParameter(block.item, "dampingMatrix", damping)
+        self.mbs.SetObjectParameter(block.item, "forceVector", force)
 
     def _drive(self, i: int, k: int) -> None:
         """Set the top spring of rope i to the model's values over the step ending at t_k."""
