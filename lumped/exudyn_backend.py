@@ -149,8 +149,8 @@ class _RopeItems:
 
     ``places[c]`` is the (node, coordinate) of segment c, ``blocks[b]`` carries the
     bushings below the segments of block node b,
-    ``top_springs[c]`` joins segment c to the sheave (0-based segment indices);
-    ``coordinate[c]`` is the ODE2 index of segment c. ``captured`` and
+    ``top_springs[n]`` joins node n's ``top_markers[n]`` to the sheave (n = 0 the rope
+    end, n = b + 1 block node b); ``coordinate[c]`` is the ODE2 index of segment c. ``captured`` and
     ``released_energy`` add up :meth:`~lumped.model.RopeChain.segment_energy` of the
     captures and releases so far, J.
     """
@@ -158,6 +158,7 @@ class _RopeItems:
     places: list[tuple[int, int]]
     blocks: list[_Block]
     top_springs: list[int]
+    top_markers: list[int]
     released: int
     coordinate: list[int] | None = None
     captured: float = 0.0
@@ -166,6 +167,10 @@ class _RopeItems:
     def block_of(self, segment: int) -> _Block:
         """The block whose object holds the bushing from ``segment - 1`` up to ``segment``."""
         return self.blocks[(segment - 1) // BLOCK_SEGMENTS]
+
+    def spring_of(self, segment: int) -> int:
+        """Index in ``top_springs`` of the spring that can hold ``segment``."""
+        return 0 if segment == 0 else 1 + (segment - 1) // BLOCK_SEGMENTS
 
 
 class ExudynBackend:
@@ -280,23 +285,29 @@ class ExudynBackend:
                 )
                 blocks.append(block)
                 where += [(node, j) for j in range(size)]
-            markers = [
-                mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=j))
-                for node, j in where
-            ]
-            # the Ext variant has a velocity offset: the anchor moves with the sheave
-            top_springs = [
-                mbs.AddObject(
-                    items.CoordinateSpringDamperExt(
-                        markerNumbers=[ground_marker, markers[c]],
-                        stiffness=chain.axial_stiffness,
-                        damping=chain.bushing_damping,
-                        activeConnector=c == released - 1,
+            rope = _RopeItems(where, blocks, [], [], released)
+            top_node, top_coordinate = where[released - 1]
+            # one top spring per node (the rope end's and each block's); its marker's
+            # coordinate follows the top segment within the node
+            for node in [ends[i]] + [rope.places[block.first][0] for block in blocks]:
+                marker = mbs.AddMarker(
+                    items.MarkerNodeCoordinate(
+                        nodeNumber=node, coordinate=top_coordinate if node == top_node else 0
                     )
                 )
-                for c in range(chain.segments - 1)
-            ]
-            ropes.append(_RopeItems(where, blocks, top_springs, released))
+                rope.top_markers.append(marker)
+                # the Ext variant has a velocity offset: the anchor moves with the sheave
+                rope.top_springs.append(
+                    mbs.AddObject(
+                        items.CoordinateSpringDamperExt(
+                            markerNumbers=[ground_marker, marker],
+                            stiffness=chain.axial_stiffness,
+                            damping=chain.bushing_damping,
+                            activeConnector=node == top_node,
+                        )
+                    )
+                )
+            ropes.append(rope)
         return ropes
 
     def _settings(self, exu, model: ChainModel):
@@ -358,7 +369,7 @@ class _StepControl:
         # the whole segment's spring keeps its stiffness; the exact span's changes
         self.top_stiffness = top.stiffness.tolist() if model.top_segment == "exact" else None
         self.top_damping = top.damping.tolist()
-        self.springs = [rope.top_springs[rope.released - 1] for rope in ropes]
+        self.springs = [rope.top_springs[rope.spring_of(rope.released - 1)] for rope in ropes]
         # the solver evaluates initial accelerations before the first callback
         for i in range(2):
             self._drive(i, 0)
@@ -502,11 +513,9 @@ class _StepControl:
         for configuration in (types.Current, types.StartOfStep):
             data.SetODE2Coordinates(q, configuration)
             data.SetODE2Coordinates_t(v, configuration)
-        mbs.SetObjectParameter(rope.top_springs[c - 1], "activeConnector", False)
-        mbs.SetObjectParameter(rope.top_springs[c], "activeConnector", True)
+        self._move_top(i, c - 1, c)
         rope.released = c + 1
         self._set_bushings(rope.block_of(c), rope.released)
-        self.springs[i] = rope.top_springs[c]
 
     def _capture(self, i: int, k: int) -> None:
         """The top segment reaches the sheave at t_k and leaves the hanging rope.
@@ -514,18 +523,27 @@ class _StepControl:
         Its state is left alone: unconnected, nothing acts on it until a release sets
         it again. What it takes out of the hanging rope is added to ``captured``.
         """
-        mbs, rope = self.mbs, self.ropes[i]
+        rope = self.ropes[i]
         c = rope.released - 1
         if c < 1:
             raise HoistError(f"rope {i + 1}: the rope end reached the sheave at t = {self.time} s")
         depth, speed = self._fixed_state(i, c, k)
         below_depth, _ = self._fixed_state(i, c - 1, k)
         rope.captured += self.model.ropes[i].segment_energy(below_depth, depth, speed)
-        mbs.SetObjectParameter(rope.top_springs[c], "activeConnector", False)
-        mbs.SetObjectParameter(rope.top_springs[c - 1], "activeConnector", True)
+        self._move_top(i, c, c - 1)
         rope.released = c
         self._set_bushings(rope.block_of(c), rope.released)
-        self.springs[i] = rope.top_springs[c - 1]
+
+    def _move_top(self, i: int, old: int, new: int) -> None:
+        """Move rope i's top spring from segment ``old`` to ``new``: its marker within a
+        node, or the spring of the next node."""
+        mbs, rope = self.mbs, self.ropes[i]
+        spring = rope.spring_of(new)
+        mbs.SetMarkerParameter(rope.top_markers[spring], "coordinate", rope.places[new][1])
+        if spring != rope.spring_of(old):
+            mbs.SetObjectParameter(self.springs[i], "activeConnector", False)
+            mbs.SetObjectParameter(rope.top_springs[spring], "activeConnector", True)
+        self.springs[i] = rope.top_springs[spring]
 
     def _set_bushings(self, block: _Block, released: int) -> None:
         """Give ``block`` the bushings of a rope with ``released`` hanging segments."""
