@@ -355,6 +355,9 @@ class _StepControl:
         self.error: Exception | None = None
         self.next_progress = 0.0
         self.ends = [rope.coordinate[0] for rope in ropes]
+        # ODE2 index -> (depth, speed) in the falling frame of the segments released at
+        # this step, until they are written
+        self.released_states: dict[int, tuple[float, float]] = {}
         # after 160 s the frame has fallen 126 km; doubles still resolve 3e-11 m there,
         # far below the millimetre stretch of a bushing
         self.fall = 0.5 * model.gravity * model.step_times**2
@@ -401,6 +404,9 @@ class _StepControl:
                 return False
             for i in range(2):
                 self._switch_due(i, k)
+            if self.released_states:
+                self._set_released_states()
+            for i in range(2):
                 self._drive(i, k + 1)
             if self.refresh[k]:
                 mbs.solverSignalJacobianUpdate = True
@@ -485,6 +491,9 @@ class _StepControl:
     def _fixed_state(self, i: int, c: int, k: int) -> tuple[float, float]:
         """Depth and speed of segment c (0-based) of rope i at t_k, fixed frame."""
         data, index = self.mbs.systemData, self.ropes[i].coordinate[c]
+        if index in self.released_states:
+            depth, speed = self.released_states[index]
+            return depth + self.fall[k], speed + self.fall_rate[k]
         return (
             float(data.GetODE2Coordinates()[index] + self.fall[k]),
             float(data.GetODE2Coordinates_t()[index] + self.fall_rate[k]),
@@ -492,7 +501,7 @@ class _StepControl:
 
     def _release(self, i: int, k: int) -> None:
         """Segment ``released`` (0-based) leaves the sheave at t_k (see ``release_state``)."""
-        mbs, rope, chain = self.mbs, self.ropes[i], self.model.ropes[i]
+        rope, chain = self.ropes[i], self.model.ropes[i]
         c = rope.released
         if c >= len(rope.coordinate) - 1:
             raise HoistError(f"rope {i + 1}: ran out of modelled segments at t = {self.time} s")
@@ -501,18 +510,7 @@ class _StepControl:
             self.model.pay_out[i, k], self.model.pay_out_rate[i, k], c + 1, below_depth, below_speed
         )
         rope.released_energy += chain.segment_energy(below_depth, depth, speed)
-        data = mbs.systemData
-        q, v = data.GetODE2Coordinates(), data.GetODE2Coordinates_t()
-        q[rope.coordinate[c]] = depth - self.fall[k]
-        v[rope.coordinate[c]] = speed - self.fall_rate[k]
-        # the step starts from StartOfStep: setting only Current makes the modified
-        # Newton method converge to a wrong state (a 28 m/s^2 spike at each release)
-        # (plain lists: Exudyn converts them three times faster than numpy arrays)
-        q, v = q.tolist(), v.tolist()
-        types = self.exu.ConfigurationType
-        for configuration in (types.Current, types.StartOfStep):
-            data.SetODE2Coordinates(q, configuration)
-            data.SetODE2Coordinates_t(v, configuration)
+        self.released_states[rope.coordinate[c]] = (depth - self.fall[k], speed - self.fall_rate[k])
         self._move_top(i, c - 1, c)
         rope.released = c + 1
         self._set_bushings(rope.block_of(c), rope.released)
@@ -533,6 +531,23 @@ class _StepControl:
         self._move_top(i, c, c - 1)
         rope.released = c
         self._set_bushings(rope.block_of(c), rope.released)
+
+    def _set_released_states(self) -> None:
+        """Write the states of the segments released at this step (of both ropes at once:
+        Exudyn sets only whole state vectors)."""
+        data = self.mbs.systemData
+        q, v = data.GetODE2Coordinates(), data.GetODE2Coordinates_t()
+        for index, (depth, speed) in self.released_states.items():
+            q[index], v[index] = depth, speed
+        self.released_states.clear()
+        # the step starts from StartOfStep: setting only Current makes the modified
+        # Newton method converge to a wrong state (a 28 m/s^2 spike at each release)
+        # (plain lists: Exudyn converts them three times faster than numpy arrays)
+        q, v = q.tolist(), v.tolist()
+        types = self.exu.ConfigurationType
+        for configuration in (types.Current, types.StartOfStep):
+            data.SetODE2Coordinates(q, configuration)
+            data.SetODE2Coordinates_t(v, configuration)
 
     def _move_top(self, i: int, old: int, new: int) -> None:
         """Move rope i's top spring from segment ``old`` to ``new``: its marker within a
