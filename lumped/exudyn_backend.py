@@ -1,22 +1,34 @@
-"""Exudyn backend: the chain model as 1D nodes, point masses and coordinate spring-dampers.
+"""Exudyn backend: the chain model as blocks of 1D coordinates with constant matrices.
 
-Three choices make it fast (on the full paper run, 2 x 1502 segments):
+Four choices make it fast (on the full paper run, 2 x 1502 segments):
 
+* Blocks, not one item per segment. The segments of a rope are the coordinates of
+  NodeGenericODE2 nodes of ``BLOCK_SEGMENTS`` each; one ObjectGenericODE2 per block
+  carries its segments' masses and the bushings that hang them from the segment below
+  (the last of the block below, or the rope end): constant sparse K and D and the rest
+  lengths in the force vector, a K q + D dq/dt - f that Exudyn evaluates without the
+  marker data and Jacobians it builds for every CoordinateSpringDamper and every
+  evaluation (their force evaluation was most of the solver's time), and no Mass1D
+  per segment. Given a Jacobian function that adds nothing, Exudyn adds K + factor D
+  itself (sparse); without one it differentiates the object numerically, a dense
+  block per refresh.
 * No constraints. A wound segment does nothing until its release, so it is not held
-  at all: it is a free, unloaded, unconnected Node1D at rest, a trivial diagonal block
+  at all: a free, unloaded, unconnected coordinate at rest, a trivial diagonal entry
   of the Newton matrix. The sheave acts only through the top spring of
   :mod:`lumped.model` (to the first wound segment, or the exact free span to the
   tangent point), a spring-damper from ground whose position and velocity offsets (and,
-  for the exact span, stiffness and damping) are set before every step.
+  for the exact span, stiffness and damping) are set before every step. There is one
+  per node; the top segment's node has it on, its marker on the top segment.
   At a release the segment gets the state of :meth:`~lumped.model.RopeChain.release_state`,
-  its bushing to the segment below is switched on, and the top spring moves up one
-  segment. A capture is the reverse without touching the state: the top segment's two
-  springs are switched off (so it is a free unconnected node again) and the top spring
-  moves down one segment.
+  its block's matrices get one bushing more, and the top spring moves up one segment
+  (its marker's coordinate, or the next node's spring). A capture is the reverse
+  without touching the state: the top segment's bushing leaves its block's matrices
+  (so it is a free unconnected coordinate again) and the top spring moves down.
 * No loads. The model is integrated in a freely falling frame, y' = y - g t^2 / 2, in
   which uniform gravity vanishes for every body (exact); the anchor offsets carry the
-  frame's motion instead. 3000 coordinate loads cost more per step than the 3000
-  masses, and wound segments would otherwise need their gravity switched on at release.
+  frame's motion instead, and wound segments need no gravity switched on at release.
+  (In the fixed frame, gravity in the force vectors, the Newton iteration stops
+  elsewhere and the results move by up to 2e-4.)
 * A constant Jacobian between releases and captures, so the modified Newton method of
   Exudyn's generalized-alpha solver factorizes only there (about 20 per second); with
   the exact span, whose stiffness changes every step, also when that stiffness has
@@ -26,6 +38,14 @@ Three choices make it fast (on the full paper run, 2 x 1502 segments):
   (``newton.active = False`` with the matrix refreshed at every switch): that saves only
   the extra iterations at switches and moves the results by the Newton tolerance there,
   so it is not used.
+
+The bushing forces of a block are K q - f, a difference of terms of the size of k y'
+(k about 5e8 N/m, y' up to 126 km after 160 s): they carry about 0.01 N of rounding
+where a spring-damper's k (y'_c - y'_(c+1) - dx) carries almost none, so the results
+differ from the spring-damper chain's by rounding, a few 1e-10 relative on the short
+reference runs (``tests/lumped/test_exudyn_reference.py``) and a few 1e-9 on the full
+paper run. The top spring stays a spring-damper: in the block, with its anchor in f,
+its rounding grows with EA / f on the exact span (2e-9 on the reference runs).
 
 Python runs once a step only to set the top spring's offsets (precomputed tables; no
 Exudyn item reads a table by itself, and a symbolic user function cannot index one with
@@ -54,9 +74,9 @@ SPECTRAL_RADIUS = 0.8
 #: relative change of the exact span's stiffness EA / f after which the Newton matrix is
 #: refreshed (see _StepControl._drive)
 JACOBIAN_DRIFT = 0.05
-#: segments per block node and object (see the module docstring); the residual costs
-#: less per segment in larger blocks, a Jacobian of a connector to a block (the top
-#: spring) grows with the square of the block
+#: segments per block node and object (see the module docstring): small blocks cost
+#: more per segment in the residual, large ones in the Jacobian of the top spring (a
+#: connector to a node has that node's square block); 32 to 128 run alike
 BLOCK_SEGMENTS = 64
 #: simulated seconds between progress callbacks
 PROGRESS_INTERVAL = 0.5
