@@ -2,16 +2,18 @@
 
 Four choices make it fast (on the full paper run, 2 x 1502 segments):
 
-* Blocks, not one item per segment. The segments of a rope are the coordinates of
-  NodeGenericODE2 nodes of ``BLOCK_SEGMENTS`` each; one ObjectGenericODE2 per block
-  carries its segments' masses and the bushings that hang them from the segment below
-  (the last of the block below, or the rope end): constant sparse K and D and the rest
-  lengths in the force vector, a K q + D dq/dt - f that Exudyn evaluates without the
-  marker data and Jacobians it builds for every CoordinateSpringDamper and every
-  evaluation (their force evaluation was most of the solver's time), and no Mass1D
-  per segment. Given a Jacobian function that adds nothing, Exudyn adds K + factor D
-  itself (sparse); without one it differentiates the object numerically, a dense
-  block per refresh.
+* Blocks, not one item per segment. A rope's segments come in blocks of
+  ``BLOCK_SEGMENTS``: all but the last of a block are the coordinates of one
+  NodeGenericODE2, the last is a Node1D of its own. One ObjectGenericODE2 per block,
+  over the segment below (the rope end or the last of the block below: one shared
+  coordinate, not a whole node), the block's node and its last segment, carries the
+  block's masses and the bushings that hang its segments from the one below:
+  constant sparse K and D and the rest lengths in the force vector, a
+  K q + D dq/dt - f that Exudyn evaluates without the marker data and Jacobians it
+  builds for every CoordinateSpringDamper at every evaluation (their force
+  evaluation was most of the solver's time), and no Mass1D per segment. Given a
+  Jacobian function that adds nothing, Exudyn adds K + factor D itself (sparse);
+  without one it differentiates the object numerically, a dense block per refresh.
 * No constraints. A wound segment does nothing until its release, so it is not held
   at all: a free, unloaded, unconnected coordinate at rest, a trivial diagonal entry
   of the Newton matrix. The sheave acts only through the top spring of
@@ -74,7 +76,7 @@ SPECTRAL_RADIUS = 0.8
 #: relative change of the exact span's stiffness EA / f after which the Newton matrix is
 #: refreshed (see _StepControl._drive)
 JACOBIAN_DRIFT = 0.05
-#: segments per block node and object (see the module docstring): small blocks cost
+#: segments per block object (see the module docstring): small blocks cost
 #: more per segment in the residual, large ones in the Jacobian of the top spring (a
 #: connector to a node has that node's square block); 32 to 128 run alike
 BLOCK_SEGMENTS = 64
@@ -98,28 +100,25 @@ def import_exudyn():
 class _Block:
     """One block object: the bushings that hang segments ``first`` .. ``first + size - 1``.
 
-    ``item`` is an ObjectGenericODE2 over the node holding the segment below (the rope
-    end, or the last coordinate of the block below) and this block's node; ``below`` is
-    the number of coordinates that first node contributes. ``stiffness`` and ``damping``
-    are the sparse triplets (local row, column, value) of the block's ``size`` bushings,
-    four rows each, lowest bushing first, so the first h bushings are the first 4 h rows;
-    ``rest_force`` is k dx, N. Masses are constant, so each block object carries its
-    node's segment masses from the start, wound or hanging.
+    ``item`` is its ObjectGenericODE2, whose local coordinate 0 is the segment below and
+    j the block's segment ``first + j - 1``. ``stiffness`` and ``damping`` are the sparse
+    triplets (local row, column, value) of the block's ``size`` bushings, four rows each,
+    lowest bushing first, so the first h bushings are the first 4 h rows; ``rest_force``
+    is k dx, N. Masses are constant, so each block object carries its segments' masses
+    from the start, wound or hanging.
     """
 
     item: int
     first: int
     size: int
-    below: int
     stiffness: np.ndarray
     damping: np.ndarray
     rest_force: float
 
     @classmethod
-    def of(cls, chain, first: int, size: int, below: int) -> _Block:
-        """The block of ``chain``'s segments ``first`` .. ``first + size - 1`` (0-based),
-        its bushing j joining local coordinates ``below - 1 + j`` and ``below + j``."""
-        lower = np.arange(below - 1, below - 1 + size)
+    def of(cls, chain, first: int, size: int) -> _Block:
+        """The block of ``chain``'s segments ``first`` .. ``first + size - 1`` (0-based)."""
+        lower = np.arange(size)
         upper = lower + 1
         rows = np.column_stack([lower, upper, lower, upper]).ravel()
         columns = np.column_stack([lower, upper, upper, lower]).ravel()
@@ -129,16 +128,15 @@ class _Block:
             for value in (chain.axial_stiffness, chain.bushing_damping)
         )
         rest_force = chain.axial_stiffness * chain.segment_length
-        return cls(-1, first, size, below, stiffness, damping, rest_force)
+        return cls(-1, first, size, stiffness, damping, rest_force)
 
     def mass_matrix(self, exu, segment_mass: float):
-        """The (sparse, diagonal) mass matrix: this block's segments; the one below is
+        """The (sparse, diagonal) mass matrix: the block's segments; the one below is
         its own block's (or the lever's)."""
-        size = self.below + self.size
-        local = np.arange(self.below, size)
+        local = np.arange(1, self.size + 1)
         mass = exu.MatrixContainer()
         triplets = np.column_stack([local, local, np.full(self.size, segment_mass)])
-        mass.SetWithSparseMatrix(triplets, size, size, False)
+        mass.SetWithSparseMatrix(triplets, self.size + 1, self.size + 1, False)
         return mass
 
     def matrices(self, exu, released: int):
@@ -152,14 +150,14 @@ class _Block:
         segments between, the two bushings' terms cancel).
         """
         hanging = min(max(released - self.first, 0), self.size)
-        size = self.below + self.size
+        size = self.size + 1
         stiffness, damping = exu.MatrixContainer(), exu.MatrixContainer()
         stiffness.SetWithSparseMatrix(self.stiffness[: 4 * hanging], size, size, False)
         damping.SetWithSparseMatrix(self.damping[: 4 * hanging], size, size, False)
         force = [0.0] * size
         if hanging:
-            force[self.below - 1] = self.rest_force
-            force[self.below - 1 + hanging] = -self.rest_force
+            force[0] = self.rest_force
+            force[hanging] = -self.rest_force
         return stiffness, damping, force
 
 
@@ -167,18 +165,17 @@ class _Block:
 class _RopeItems:
     """Exudyn item numbers of one rope, and its release state.
 
-    ``places[c]`` is the (node, coordinate) of segment c, ``blocks[b]`` carries the
-    bushings below the segments of block node b,
-    ``top_springs[n]`` joins node n's ``top_markers[n]`` to the sheave (n = 0 the rope
-    end, n = b + 1 block node b); ``coordinate[c]`` is the ODE2 index of segment c. ``captured`` and
+    ``places[c]`` is the (node, coordinate) of segment c (0-based), ``blocks[b]``
+    carries the bushings below the segments of block b, ``top_springs[node]`` is the
+    (spring, marker) that joins the node's top segment to the sheave;
+    ``coordinate[c]`` is the ODE2 index of segment c. ``captured`` and
     ``released_energy`` add up :meth:`~lumped.model.RopeChain.segment_energy` of the
     captures and releases so far, J.
     """
 
     places: list[tuple[int, int]]
     blocks: list[_Block]
-    top_springs: list[int]
-    top_markers: list[int]
+    top_springs: dict[int, tuple[int, int]]
     released: int
     coordinate: list[int] | None = None
     captured: float = 0.0
@@ -186,11 +183,12 @@ class _RopeItems:
 
     def block_of(self, segment: int) -> _Block:
         """The block whose object holds the bushing from ``segment - 1`` up to ``segment``."""
-        return self.blocks[(segment - 1) // BLOCK_SEGMENTS]
+        # every block but the last is full
+        return self.blocks[(segment - 1) // self.blocks[0].size]
 
-    def spring_of(self, segment: int) -> int:
-        """Index in ``top_springs`` of the spring that can hold ``segment``."""
-        return 0 if segment == 0 else 1 + (segment - 1) // BLOCK_SEGMENTS
+    def spring_of(self, segment: int) -> tuple[int, int]:
+        """The (spring, marker) that can hold ``segment`` as the top segment."""
+        return self.top_springs[self.places[segment][0]]
 
 
 class ExudynBackend:
@@ -206,14 +204,24 @@ class ExudynBackend:
     keep_states : bool
         Keep the state of every hanging segment at each sample in ``RunRecord.states``
         (for energy balances; costs memory and time on long runs).
+    block_segments : int
+        Segments per block (see the module docstring); the results do not depend on it
+        beyond rounding.
     """
 
     name = "exudyn"
 
-    def __init__(self, threads: int = 1, show_timers: bool = False, keep_states: bool = False):
+    def __init__(
+        self,
+        threads: int = 1,
+        show_timers: bool = False,
+        keep_states: bool = False,
+        block_segments: int = BLOCK_SEGMENTS,
+    ):
         self.threads = threads
         self.show_timers = show_timers
         self.keep_states = keep_states
+        self.block_segments = block_segments
 
     def run(self, model: ChainModel, progress: Progress | None = None) -> RunRecord:
         exu = import_exudyn()
@@ -279,23 +287,39 @@ class ExudynBackend:
             # (node, coordinate) of every segment; segment 1 is the rope end
             where = [(ends[i], 0)]
             blocks = []
-            for first in range(1, chain.segments, BLOCK_SEGMENTS):
-                size = min(BLOCK_SEGMENTS, chain.segments - first)
-                node = mbs.AddNode(
-                    items.NodeGenericODE2(
-                        numberOfODE2Coordinates=size,
-                        referenceCoordinates=[0.0] * size,
-                        initialCoordinates=start[first : first + size].tolist(),
-                        initialCoordinates_t=velocity[first : first + size].tolist(),
+            for first in range(1, chain.segments, self.block_segments):
+                size = min(self.block_segments, chain.segments - first)
+                # a block's last segment is a Node1D of its own, so the block above
+                # shares one coordinate with it, not a whole node
+                last = first + size - 1
+                nodes = [where[-1][0]]
+                if size > 1:
+                    nodes.append(
+                        mbs.AddNode(
+                            items.NodeGenericODE2(
+                                numberOfODE2Coordinates=size - 1,
+                                referenceCoordinates=[0.0] * (size - 1),
+                                initialCoordinates=start[first:last].tolist(),
+                                initialCoordinates_t=velocity[first:last].tolist(),
+                            )
+                        )
+                    )
+                    where += [(nodes[-1], j) for j in range(size - 1)]
+                nodes.append(
+                    mbs.AddNode(
+                        items.Node1D(
+                            referenceCoordinates=[0.0],
+                            initialCoordinates=[start[last]],
+                            initialVelocities=[velocity[last]],
+                        )
                     )
                 )
-                below_node, below_coordinate = where[-1]
-                below = below_coordinate + 1
-                block = _Block.of(chain, first, size, below)
+                where.append((nodes[-1], 0))
+                block = _Block.of(chain, first, size)
                 stiffness, damping, force = block.matrices(exu, released)
                 block.item = mbs.AddObject(
                     items.ObjectGenericODE2(
-                        nodeNumbers=[below_node, node],
+                        nodeNumbers=nodes,
                         massMatrix=block.mass_matrix(exu, chain.segment_mass),
                         stiffnessMatrix=stiffness,
                         dampingMatrix=damping,
@@ -304,29 +328,26 @@ class ExudynBackend:
                     )
                 )
                 blocks.append(block)
-                where += [(node, j) for j in range(size)]
-            rope = _RopeItems(where, blocks, [], [], released)
+            rope = _RopeItems(where, blocks, {}, released)
             top_node, top_coordinate = where[released - 1]
-            # one top spring per node (the rope end's and each block's); its marker's
-            # coordinate follows the top segment within the node
-            for node in [ends[i]] + [rope.places[block.first][0] for block in blocks]:
+            # one top spring per node; its marker's coordinate follows the top segment
+            # within the node
+            for node in dict.fromkeys(node for node, _ in where):
                 marker = mbs.AddMarker(
                     items.MarkerNodeCoordinate(
                         nodeNumber=node, coordinate=top_coordinate if node == top_node else 0
                     )
                 )
-                rope.top_markers.append(marker)
                 # the Ext variant has a velocity offset: the anchor moves with the sheave
-                rope.top_springs.append(
-                    mbs.AddObject(
-                        items.CoordinateSpringDamperExt(
-                            markerNumbers=[ground_marker, marker],
-                            stiffness=chain.axial_stiffness,
-                            damping=chain.bushing_damping,
-                            activeConnector=node == top_node,
-                        )
+                spring = mbs.AddObject(
+                    items.CoordinateSpringDamperExt(
+                        markerNumbers=[ground_marker, marker],
+                        stiffness=chain.axial_stiffness,
+                        damping=chain.bushing_damping,
+                        activeConnector=node == top_node,
                     )
                 )
+                rope.top_springs[node] = (spring, marker)
             ropes.append(rope)
         return ropes
 
@@ -392,7 +413,7 @@ class _StepControl:
         # the whole segment's spring keeps its stiffness; the exact span's changes
         self.top_stiffness = top.stiffness.tolist() if model.top_segment == "exact" else None
         self.top_damping = top.damping.tolist()
-        self.springs = [rope.top_springs[rope.spring_of(rope.released - 1)] for rope in ropes]
+        self.springs = [rope.spring_of(rope.released - 1)[0] for rope in ropes]
         # the solver evaluates initial accelerations before the first callback
         for i in range(2):
             self._drive(i, 0)
@@ -573,12 +594,12 @@ class _StepControl:
         """Move rope i's top spring from segment ``old`` to ``new``: its marker within a
         node, or the spring of the next node."""
         mbs, rope = self.mbs, self.ropes[i]
-        spring = rope.spring_of(new)
-        mbs.SetMarkerParameter(rope.top_markers[spring], "coordinate", rope.places[new][1])
-        if spring != rope.spring_of(old):
+        spring, marker = rope.spring_of(new)
+        mbs.SetMarkerParameter(marker, "coordinate", rope.places[new][1])
+        if spring != self.springs[i]:
             mbs.SetObjectParameter(self.springs[i], "activeConnector", False)
-            mbs.SetObjectParameter(rope.top_springs[spring], "activeConnector", True)
-        self.springs[i] = rope.top_springs[spring]
+            mbs.SetObjectParameter(spring, "activeConnector", True)
+        self.springs[i] = spring
 
     def _set_bushings(self, block: _Block, released: int) -> None:
         """Give ``block`` the bushings of a rope with ``released`` hanging segments."""
