@@ -29,8 +29,8 @@ Four choices make it fast (on the full paper run, 2 x 1502 segments):
 * No loads. The model is integrated in a freely falling frame, y' = y - g t^2 / 2, in
   which uniform gravity vanishes for every body (exact); the anchor offsets carry the
   frame's motion instead, and wound segments need no gravity switched on at release.
-  (In the fixed frame, gravity in the force vectors, the Newton iteration stops
-  elsewhere and the results move by up to 2e-4.)
+  (A fixed frame with gravity in the block force vectors moved the reference runs by
+  up to 2e-4, far more than rounding: not used.)
 * A constant Jacobian between releases and captures, so the modified Newton method of
   Exudyn's generalized-alpha solver factorizes only there (about 20 per second); with
   the exact span, whose stiffness changes every step, also when that stiffness has
@@ -285,14 +285,14 @@ class ExudynBackend:
             velocity = np.zeros(chain.segments)
             velocity[:released] = speed
             # (node, coordinate) of every segment; segment 1 is the rope end
-            where = [(ends[i], 0)]
+            places = [(ends[i], 0)]
             blocks = []
             for first in range(1, chain.segments, self.block_segments):
                 size = min(self.block_segments, chain.segments - first)
                 # a block's last segment is a Node1D of its own, so the block above
                 # shares one coordinate with it, not a whole node
                 last = first + size - 1
-                nodes = [where[-1][0]]
+                nodes = [places[-1][0]]
                 if size > 1:
                     nodes.append(
                         mbs.AddNode(
@@ -304,7 +304,7 @@ class ExudynBackend:
                             )
                         )
                     )
-                    where += [(nodes[-1], j) for j in range(size - 1)]
+                    places += [(nodes[-1], j) for j in range(size - 1)]
                 nodes.append(
                     mbs.AddNode(
                         items.Node1D(
@@ -314,7 +314,7 @@ class ExudynBackend:
                         )
                     )
                 )
-                where.append((nodes[-1], 0))
+                places.append((nodes[-1], 0))
                 block = _Block.of(chain, first, size)
                 stiffness, damping, force = block.matrices(exu, released)
                 block.item = mbs.AddObject(
@@ -328,11 +328,11 @@ class ExudynBackend:
                     )
                 )
                 blocks.append(block)
-            rope = _RopeItems(where, blocks, {}, released)
-            top_node, top_coordinate = where[released - 1]
+            rope = _RopeItems(places, blocks, {}, released)
+            top_node, top_coordinate = places[released - 1]
             # one top spring per node; its marker's coordinate follows the top segment
             # within the node
-            for node in dict.fromkeys(node for node, _ in where):
+            for node in dict.fromkeys(node for node, _ in places):
                 marker = mbs.AddMarker(
                     items.MarkerNodeCoordinate(
                         nodeNumber=node, coordinate=top_coordinate if node == top_node else 0
