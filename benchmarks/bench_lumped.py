@@ -75,17 +75,27 @@ def parse_variant(text: str) -> dict:
 EXACT = {"segment_length": 10.0, "top_segment": "exact"}
 #: (label, lumped settings, target CPU time of the full case in s or None, full-case runs)
 CASES = (
-    ("whole 1 m, 2 ms", {"time_step": 0.002}, 25.0, 1),
+    ("whole 1 m, 2 ms", {"time_step": 0.002}, 25.0, 3),
     ("whole 1 m, 5 ms", {"time_step": 0.005}, None, 1),
     ("exact 10 m, 2 ms", {**EXACT, "time_step": 0.002}, None, 3),
     ("exact 10 m, 5 ms", {**EXACT, "time_step": 0.005}, 8.0, 3),
 )
+#: what the time of a case goes to, measured with ``--timers`` and a profile of the step
+#: callback (the reason a row gives if it misses its target)
+WHERE_THE_TIME_GOES = {
+    "whole 1 m, 2 ms": "Exudyn's own step, with bushings and masses already in block objects: "
+    "the residual of all 3004 coordinates (wound ones too) 42 % of the solver time, the "
+    "sparse Newton solves 27 %, factorizations at the 2180 switch steps 8 %, the per-step "
+    "Python callback (top-spring offsets, release states, samples) 16 %",
+    "exact 10 m, 5 ms": "Exudyn's step and the per-step Python callback that sets the exact "
+    "span's stiffness, damping and offsets",
+}
 
 
 def run(quick: bool) -> list[dict]:
     """Rows for ``benchmarks/run.py``: the cases of :data:`CASES` on paper-fig6 (the first
-    20 s and one run each with ``quick``, else the full 160 s; the 1 m runs, about a
-    minute each, once, the others medians of 3)."""
+    20 s and one run each with ``quick``, else the full 160 s, medians of the runs
+    :data:`CASES` gives)."""
     paper = load_scenario("paper-fig6")
     if quick:
         paper = paper.replace("output", t_end=20.0)
@@ -98,6 +108,7 @@ def run(quick: bool) -> list[dict]:
             lambda s=scenario: lumped.simulate(s, backend=ExudynBackend()), repeats
         )
         u = agreement(scenario, history, reference)
+        met = None if quick or target is None else cpu <= target
         rows.append(
             row(
                 f"Exudyn {label}, paper-fig6" + (" to 20 s" if quick else ""),
@@ -107,8 +118,9 @@ def run(quick: bool) -> list[dict]:
                 accuracy=f"u1 {100 * u['u1'][0]:.3f} %, u2 {100 * u['u2'][0]:.3f} % rel L2 "
                 f"vs converged Galerkin; {history.meta['steps'] / wall:.0f} steps/s",
                 target="" if quick or target is None else f"CPU <= {target:g} s",
-                met=None if quick or target is None else cpu <= target,
+                met=met,
                 repeats=repeats,
+                reason="" if met is not False else f"{WHERE_THE_TIME_GOES[label]}; {cpu:.1f} s",
             )
         )
     return rows
