@@ -54,6 +54,8 @@ from hoist.core.schema import Section, bind, setting, to_plain
 GRAVITY = 9.81  # m/s^2, the value the paper's static tensions imply
 #: output samples a scenario may ask for (16 columns of 1e7 samples take 1.3 GB)
 MAX_SAMPLES = 10_000_000
+#: (inputs, result) of the last :meth:`Scenario._shortest_lengths`, replaced as a whole
+_LAST_SHORTEST: list[tuple] = [((), ())]
 #: Galerkin trial functions per rope beyond which the dense matrices cost more memory
 #: and time than any study needs
 MAX_MODES = 400
@@ -580,6 +582,26 @@ class PybulletSettings(Section):
 
 
 @dataclass(frozen=True)
+class ExudynSettings(Section):
+    """The Exudyn backend's step with the exact top segment, unless ``[lumped]`` sets
+    ``time_step``; with whole top segments its step is ``lumped.time_step``'s default.
+
+    5 ms, chosen by measurement: the exact top span must stay within 0.5 % of the
+    converged Galerkin model at it on the paper presets and the CI cases
+    (``benchmarks/bench_exact_step.py``), which whole segments do not at 5 ms; the
+    measured cost and error: ``docs/performance.md``.
+    """
+
+    exact_time_step: float = setting(
+        "number",
+        "Integrator step with Exudyn and the exact top segment",
+        0.005,
+        unit="s",
+        bound="positive",
+    )
+
+
+@dataclass(frozen=True)
 class LumpedSettings(Section):
     """Settings of the lumped-mass multibody model (the ADAMS replacement)."""
 
@@ -593,7 +615,8 @@ class LumpedSettings(Section):
     time_step: float = setting(
         "number",
         "Integrator step; must divide output.dt (its error against a shorter step: "
-        "docs/performance.md)",
+        "docs/performance.md). Left out, the backend's own where it has one: "
+        "lumped.exudyn.exact_time_step with the exact top segment, lumped.pybullet.time_step",
         0.002,
         unit="s",
         bound="positive",
@@ -635,11 +658,15 @@ class LumpedSettings(Section):
         unit="N m^2",
         bound="non-negative",
     )
+    exudyn: ExudynSettings = setting(
+        "table", "Defaults of the Exudyn backend", table=ExudynSettings
+    )
     pybullet: PybulletSettings = setting(
         "table", "Defaults of the PyBullet backend", table=PybulletSettings
     )
 
-    #: the keys of ``[lumped]`` its file set, which a backend's own defaults leave alone
+    #: the keys of ``[lumped]`` its file (or :meth:`Scenario.replace`) set, which a
+    #: backend's own defaults leave alone
     given: frozenset[str] = dataclasses.field(default=frozenset(), compare=False, repr=False)
 
     def for_backend(self, backend: str) -> LumpedSettings:
@@ -647,11 +674,19 @@ class LumpedSettings(Section):
         segment where the file did not set them (:attr:`given`).
 
         The one place backend defaults are resolved: when a file is read, for
-        ``--backend`` and for the compared run of a validation.
+        ``--backend`` and for the compared run of a validation. The step the file left
+        out follows the top segment then chosen: the backend's ``exact_time_step`` with
+        the exact one where it declares it, else its ``time_step``, else the declared
+        default of ``lumped.time_step``.
         """
         own = getattr(self, backend, None)
         defaults = {} if own is None else dataclasses.asdict(own)
+        exact_step = defaults.pop("exact_time_step", None)
         keep = {k: v for k, v in defaults.items() if k not in self.given}
+        if "time_step" not in self.given:
+            top = keep.get("top_segment", self.top_segment)
+            step = defaults.get("time_step", LumpedSettings().time_step)
+            keep["time_step"] = exact_step if top == "exact" and exact_step else step
         return dataclasses.replace(self, backend=backend, **keep)
 
 
@@ -1333,12 +1368,7 @@ class Scenario(Section):
                 + f": {samples:.3g} samples at output.dt = {self.output.dt:g} s, at most "
                 f"{MAX_SAMPLES:.0e}",
             )
-        # 1 ms (or 2e6 points on very long runs) finds the shortest rope length
-        t = np.linspace(0.0, self.t_end, int(min(max(self.t_end / 0.001, 2), 2e6)) + 1)
-        # the travel once for both ropes (a scenario is checked at least twice on loading)
-        travel = self.motion.profile(t).position
-        for i in range(2):
-            shortest = float((travel + self.head_excitation(i, t).position).min())
+        for i, shortest in enumerate(self._shortest_lengths()):
             if shortest <= 0.0:
                 raise ScenarioError(
                     f"excitation[{i}]",
@@ -1347,6 +1377,28 @@ class Scenario(Section):
         if self.uncertainty is not None:
             for item in self.uncertainty.inputs:
                 item.distributions(self)
+
+    def _shortest_lengths(self) -> tuple[float, ...]:
+        """The shortest length of each rope over the run, m, on a 1 ms grid (2e6 points
+        on very long runs).
+
+        Remembered for the last motion, excitations and actuator (by identity: sections
+        are frozen): every replace() checks the scenario again, at least twice on
+        loading, and most leave these alone, while the grid costs more than the rest of
+        loading a long run's scenario.
+        """
+        inputs = (self.t_end, self.motion, self.actuator, *self.excitation)
+        last, lengths = _LAST_SHORTEST[0]
+        if len(last) == len(inputs) and last[0] == inputs[0]:
+            if all(a is b for a, b in zip(last[1:], inputs[1:], strict=True)):
+                return lengths
+        t = np.linspace(0.0, self.t_end, int(min(max(self.t_end / 0.001, 2), 2e6)) + 1)
+        travel = self.motion.profile(t).position  # once for both ropes
+        lengths = tuple(
+            float((travel + self.head_excitation(i, t).position).min()) for i in range(2)
+        )
+        _LAST_SHORTEST[0] = (inputs, lengths)
+        return lengths
 
     @property
     def t_end(self) -> float:
@@ -1375,8 +1427,8 @@ class Scenario(Section):
         return self.excitation[rope].signal(t) + self.actuator_kinematics(rope, t)
 
     def input_files(self) -> list[Path]:
-        """The table files a run reads (excitation and actuator tables)."""
-        files = [e.file for e in self.excitation] + [self.actuator.file]
+        """The table files a run reads (the drive log, excitation and actuator tables)."""
+        files = [self.motion.file] + [e.file for e in self.excitation] + [self.actuator.file]
         return [Path(f) for f in files if f is not None]
 
     def rope_kinematics(self, rope: int, t) -> Kinematics:
@@ -1386,13 +1438,19 @@ class Scenario(Section):
     def replace(self, section: str | None = None, **changes) -> Scenario:
         """A copy with ``changes`` applied to ``section`` (or to the top level).
 
-        Values are checked again, so an override gets the same errors as a file.
+        Values are checked again, so an override gets the same errors as a file. Keys
+        changed in ``[lumped]`` count as set (:attr:`LumpedSettings.given`), as a file's,
+        and the keys never set are resolved again, so a step left to its default follows
+        a top segment changed here (as a sweep over ``lumped.top_segment`` does).
         """
         if section is None:
             return dataclasses.replace(self, **changes)
-        return dataclasses.replace(
-            self, **{section: dataclasses.replace(getattr(self, section), **changes)}
-        )
+        old = getattr(self, section)
+        if isinstance(old, LumpedSettings):
+            changes = {"given": old.given | changes.keys(), **changes}
+            new = dataclasses.replace(old, **changes)
+            return dataclasses.replace(self, lumped=new.for_backend(new.backend))
+        return dataclasses.replace(self, **{section: dataclasses.replace(old, **changes)})
 
     def to_dict(self) -> dict[str, Any]:
         """The fully resolved scenario as plain TOML-ready data.
