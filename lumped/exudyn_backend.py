@@ -101,34 +101,23 @@ class _Block:
     """One block object: the bushings that hang segments ``first`` .. ``first + size - 1``.
 
     ``item`` is its ObjectGenericODE2, whose local coordinate 0 is the segment below and
-    j the block's segment ``first + j - 1``. ``stiffness`` and ``damping`` are the sparse
-    triplets (local row, column, value) of the block's ``size`` bushings, four rows each,
-    lowest bushing first, so the first h bushings are the first 4 h rows; ``rest_force``
-    is k dx, N. Masses are constant, so each block object carries its segments' masses
-    from the start, wound or hanging.
+    j the block's segment ``first + j - 1``; ``stiffness`` k and ``damping`` d are a
+    bushing's, N/m and N s/m, and ``rest_force`` is k dx, N. Masses are constant, so
+    each block object carries its segments' masses from the start, wound or hanging.
     """
 
     item: int
     first: int
     size: int
-    stiffness: np.ndarray
-    damping: np.ndarray
+    stiffness: float
+    damping: float
     rest_force: float
 
     @classmethod
     def of(cls, chain, first: int, size: int) -> _Block:
         """The block of ``chain``'s segments ``first`` .. ``first + size - 1`` (0-based)."""
-        lower = np.arange(size)
-        upper = lower + 1
-        rows = np.column_stack([lower, upper, lower, upper]).ravel()
-        columns = np.column_stack([lower, upper, upper, lower]).ravel()
-        sign = np.tile([1.0, 1.0, -1.0, -1.0], size)
-        stiffness, damping = (
-            np.column_stack([rows, columns, value * sign])
-            for value in (chain.axial_stiffness, chain.bushing_damping)
-        )
-        rest_force = chain.axial_stiffness * chain.segment_length
-        return cls(-1, first, size, stiffness, damping, rest_force)
+        k = chain.axial_stiffness
+        return cls(-1, first, size, k, chain.bushing_damping, k * chain.segment_length)
 
     def mass_matrix(self, exu, segment_mass: float):
         """The (sparse, diagonal) mass matrix: the block's segments; the one below is
@@ -142,22 +131,32 @@ class _Block:
     def matrices(self, exu, released: int):
         """Stiffness, damping and force vector with ``released`` hanging segments.
 
-        The first h = released - first bushings (0 to size) act. A bushing joining
-        segment c to the hanging segment c + 1 above it (depths y_c > y_(c+1)) has the
-        force k (y_c - y_(c+1) - dx) + d (dy_c/dt - dy_(c+1)/dt), as the
-        CoordinateSpringDamper it replaces: K q + D dq/dt - f with the rest length in
-        f, k dx on the lowest coordinate of the chain and -k dx on its top (on the
-        segments between, the two bushings' terms cancel).
+        The first h = released - first bushings (0 to size) act, on local coordinates
+        0 to h. A bushing joining segment c to the hanging segment c + 1 above it
+        (depths y_c > y_(c+1)) has the force k (y_c - y_(c+1) - dx) +
+        d (dy_c/dt - dy_(c+1)/dt), as the CoordinateSpringDamper it replaces: K q +
+        D dq/dt - f with tridiagonal K and D (sparse triplets, one per entry) and the
+        rest length in f, k dx on the lowest coordinate of the chain and -k dx on its
+        top (on the segments between, the two bushings' terms cancel).
         """
         hanging = min(max(released - self.first, 0), self.size)
         size = self.size + 1
         stiffness, damping = exu.MatrixContainer(), exu.MatrixContainer()
-        stiffness.SetWithSparseMatrix(self.stiffness[: 4 * hanging], size, size, False)
-        damping.SetWithSparseMatrix(self.damping[: 4 * hanging], size, size, False)
         force = [0.0] * size
         if hanging:
+            rows = np.arange(hanging + 1)
+            diagonal = np.full(hanging + 1, 2.0)
+            diagonal[[0, -1]] = 1.0
+            lower, upper = rows[:-1], rows[1:]
+            shape = np.concatenate([diagonal, -np.ones(2 * hanging)])
+            index = np.concatenate([rows, lower, upper]), np.concatenate([rows, upper, lower])
+            for matrix, value in ((stiffness, self.stiffness), (damping, self.damping)):
+                matrix.SetWithSparseMatrix(np.column_stack([*index, value * shape]), size, size)
             force[0] = self.rest_force
             force[hanging] = -self.rest_force
+        else:
+            for matrix in (stiffness, damping):
+                matrix.Initialize(size, size, False)
         return stiffness, damping, force
 
 

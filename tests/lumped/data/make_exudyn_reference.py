@@ -25,7 +25,8 @@ META = ("releases", "captures", "release_energy_J", "capture_energy_J", "steps")
 
 
 def cases():
-    """Name -> scenario: lowering with both top segments, hoisting up with both."""
+    """Name -> scenario: lowering with both top segments, hoisting up with both (all at
+    the 2 ms step they were generated with, now the exact span's default is 5 ms)."""
     paper = load_scenario("paper-fig6")
     up = (
         paper.replace("motion", initial_length=61.0, travel=-60.0, max_speed=6.0)
@@ -35,10 +36,10 @@ def cases():
     return {
         "down_whole": paper.replace("output", t_end=8.0),
         "down_exact": paper.replace("output", t_end=30.0).replace(
-            "lumped", segment_length=10.0, top_segment="exact"
+            "lumped", segment_length=10.0, top_segment="exact", time_step=0.002
         ),
         "up_whole": up,
-        "up_exact": up.replace("lumped", segment_length=5.0, top_segment="exact"),
+        "up_exact": up.replace("lumped", segment_length=5.0, top_segment="exact", time_step=0.002),
     }
 
 
