@@ -45,9 +45,10 @@ The bushing forces of a block are K q - f, a difference of terms of the size of 
 (k about 5e8 N/m, y' up to 126 km after 160 s): they carry about 0.01 N of rounding
 where a spring-damper's k (y'_c - y'_(c+1) - dx) carries almost none, so the results
 differ from the spring-damper chain's by rounding, a few 1e-10 relative on the short
-reference runs (``tests/lumped/test_exudyn_reference.py``) and a few 1e-9 on the full
-paper run. The top spring stays a spring-damper: in the block, with its anchor in f,
-its rounding grows with EA / f on the exact span (2e-9 on the reference runs).
+reference runs (``tests/lumped/test_exudyn_reference.py``) and up to 5e-9 (ac; u1
+1.4e-9) on the full paper run. The top spring stays a spring-damper: in the block, with
+its anchor in f, its rounding grows with EA / f on the exact span (2e-9 on the
+reference runs).
 
 Python runs once a step only to set the top spring's offsets (precomputed tables; no
 Exudyn item reads a table by itself, and a symbolic user function cannot index one with
