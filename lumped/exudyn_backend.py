@@ -1,22 +1,36 @@
-"""Exudyn backend: the chain model as 1D nodes, point masses and coordinate spring-dampers.
+"""Exudyn backend: the chain model as blocks of 1D coordinates with constant matrices.
 
-Three choices make it fast (on the full paper run, 2 x 1502 segments):
+Four choices make it fast (on the full paper run, 2 x 1502 segments):
 
+* Blocks, not one item per segment. A rope's segments come in blocks of
+  ``BLOCK_SEGMENTS``: all but the last of a block are the coordinates of one
+  NodeGenericODE2, the last is a Node1D of its own. One ObjectGenericODE2 per block,
+  over the segment below (the rope end or the last of the block below: one shared
+  coordinate, not a whole node), the block's node and its last segment, carries the
+  block's masses and the bushings that hang its segments from the one below:
+  constant sparse K and D and the rest lengths in the force vector, a
+  K q + D dq/dt - f that Exudyn evaluates without the marker data and Jacobians it
+  builds for every CoordinateSpringDamper at every evaluation (their force
+  evaluation was most of the solver's time), and no Mass1D per segment. Given a
+  Jacobian function that adds nothing, Exudyn adds K + factor D itself (sparse);
+  without one it differentiates the object numerically, a dense block per refresh.
 * No constraints. A wound segment does nothing until its release, so it is not held
-  at all: it is a free, unloaded, unconnected Node1D at rest, a trivial diagonal block
+  at all: a free, unloaded, unconnected coordinate at rest, a trivial diagonal entry
   of the Newton matrix. The sheave acts only through the top spring of
   :mod:`lumped.model` (to the first wound segment, or the exact free span to the
   tangent point), a spring-damper from ground whose position and velocity offsets (and,
-  for the exact span, stiffness and damping) are set before every step.
+  for the exact span, stiffness and damping) are set before every step. There is one
+  per node; the top segment's node has it on, its marker on the top segment.
   At a release the segment gets the state of :meth:`~lumped.model.RopeChain.release_state`,
-  its bushing to the segment below is switched on, and the top spring moves up one
-  segment. A capture is the reverse without touching the state: the top segment's two
-  springs are switched off (so it is a free unconnected node again) and the top spring
-  moves down one segment.
+  its block's matrices get one bushing more, and the top spring moves up one segment
+  (its marker's coordinate, or the next node's spring). A capture is the reverse
+  without touching the state: the top segment's bushing leaves its block's matrices
+  (so it is a free unconnected coordinate again) and the top spring moves down.
 * No loads. The model is integrated in a freely falling frame, y' = y - g t^2 / 2, in
   which uniform gravity vanishes for every body (exact); the anchor offsets carry the
-  frame's motion instead. 3000 coordinate loads cost more per step than the 3000
-  masses, and wound segments would otherwise need their gravity switched on at release.
+  frame's motion instead, and wound segments need no gravity switched on at release.
+  (A fixed frame with gravity in the block force vectors moved the reference runs by
+  up to 2e-4, far more than rounding: not used.)
 * A constant Jacobian between releases and captures, so the modified Newton method of
   Exudyn's generalized-alpha solver factorizes only there (about 20 per second); with
   the exact span, whose stiffness changes every step, also when that stiffness has
@@ -26,6 +40,15 @@ Three choices make it fast (on the full paper run, 2 x 1502 segments):
   (``newton.active = False`` with the matrix refreshed at every switch): that saves only
   the extra iterations at switches and moves the results by the Newton tolerance there,
   so it is not used.
+
+The bushing forces of a block are K q - f, a difference of terms of the size of k y'
+(k about 5e8 N/m, y' up to 126 km after 160 s): they carry about 0.01 N of rounding
+where a spring-damper's k (y'_c - y'_(c+1) - dx) carries almost none, so the results
+differ from the spring-damper chain's by rounding, a few 1e-10 relative on the short
+reference runs (``tests/lumped/test_exudyn_reference.py``) and up to 5e-9 (ac; u1
+1.4e-9) on the full paper run. The top spring stays a spring-damper: in the block, with
+its anchor in f, its rounding grows with EA / f on the exact span (2e-9 on the
+reference runs).
 
 Python runs once a step only to set the top spring's offsets (precomputed tables; no
 Exudyn item reads a table by itself, and a symbolic user function cannot index one with
@@ -54,6 +77,10 @@ SPECTRAL_RADIUS = 0.8
 #: relative change of the exact span's stiffness EA / f after which the Newton matrix is
 #: refreshed (see _StepControl._drive)
 JACOBIAN_DRIFT = 0.05
+#: segments per block object (see the module docstring): small blocks cost
+#: more per segment in the residual, large ones in the Jacobian of the top spring (a
+#: connector to a node has that node's square block); 32 to 128 run alike
+BLOCK_SEGMENTS = 64
 #: simulated seconds between progress callbacks
 PROGRESS_INTERVAL = 0.5
 
@@ -71,22 +98,97 @@ def import_exudyn():
 
 
 @dataclass
+class _Block:
+    """One block object: the bushings that hang segments ``first`` .. ``first + size - 1``.
+
+    ``item`` is its ObjectGenericODE2, whose local coordinate 0 is the segment below and
+    j the block's segment ``first + j - 1``; ``stiffness`` k and ``damping`` d are a
+    bushing's, N/m and N s/m, and ``rest_force`` is k dx, N. Masses are constant, so
+    each block object carries its segments' masses from the start, wound or hanging.
+    """
+
+    item: int
+    first: int
+    size: int
+    stiffness: float
+    damping: float
+    rest_force: float
+
+    @classmethod
+    def of(cls, chain, first: int, size: int) -> _Block:
+        """The block of ``chain``'s segments ``first`` .. ``first + size - 1`` (0-based)."""
+        k = chain.axial_stiffness
+        return cls(-1, first, size, k, chain.bushing_damping, k * chain.segment_length)
+
+    def mass_matrix(self, exu, segment_mass: float):
+        """The (sparse, diagonal) mass matrix: the block's segments; the one below is
+        its own block's (or the lever's)."""
+        local = np.arange(1, self.size + 1)
+        mass = exu.MatrixContainer()
+        triplets = np.column_stack([local, local, np.full(self.size, segment_mass)])
+        mass.SetWithSparseMatrix(triplets, self.size + 1, self.size + 1, False)
+        return mass
+
+    def matrices(self, exu, released: int):
+        """Stiffness, damping and force vector with ``released`` hanging segments.
+
+        The first h = released - first bushings (0 to size) act, on local coordinates
+        0 to h. A bushing joining segment c to the hanging segment c + 1 above it
+        (depths y_c > y_(c+1)) has the force k (y_c - y_(c+1) - dx) +
+        d (dy_c/dt - dy_(c+1)/dt), as the CoordinateSpringDamper it replaces: K q +
+        D dq/dt - f with tridiagonal K and D (sparse triplets, one per entry) and the
+        rest length in f, k dx on the lowest coordinate of the chain and -k dx on its
+        top (on the segments between, the two bushings' terms cancel).
+        """
+        hanging = min(max(released - self.first, 0), self.size)
+        size = self.size + 1
+        stiffness, damping = exu.MatrixContainer(), exu.MatrixContainer()
+        force = [0.0] * size
+        if hanging:
+            rows = np.arange(hanging + 1)
+            diagonal = np.full(hanging + 1, 2.0)
+            diagonal[[0, -1]] = 1.0
+            lower, upper = rows[:-1], rows[1:]
+            shape = np.concatenate([diagonal, -np.ones(2 * hanging)])
+            index = np.concatenate([rows, lower, upper]), np.concatenate([rows, upper, lower])
+            for matrix, value in ((stiffness, self.stiffness), (damping, self.damping)):
+                matrix.SetWithSparseMatrix(np.column_stack([*index, value * shape]), size, size)
+            force[0] = self.rest_force
+            force[hanging] = -self.rest_force
+        else:
+            for matrix in (stiffness, damping):
+                matrix.Initialize(size, size, False)
+        return stiffness, damping, force
+
+
+@dataclass
 class _RopeItems:
     """Exudyn item numbers of one rope, and its release state.
 
-    ``nodes[c]``, ``bushings[c]`` (segment c to c + 1) and ``top_springs[c]`` (segment
-    c to the sheave) use 0-based segment indices; ``coordinate[c]`` is the ODE2 index.
-    ``captured`` and ``released_energy`` add up :meth:`~lumped.model.RopeChain.segment_energy`
-    of the captures and releases so far, J.
+    ``places[c]`` is the (node, coordinate) of segment c (0-based), ``blocks[b]``
+    carries the bushings below the segments of block b, ``top_springs[node]`` is the
+    (spring, marker) that joins the node's top segment to the sheave;
+    ``coordinate[c]`` is the ODE2 index of segment c. ``captured`` and
+    ``released_energy`` add up :meth:`~lumped.model.RopeChain.segment_energy` of the
+    captures and releases so far, J.
     """
 
-    nodes: list[int]
-    bushings: list[int]
-    top_springs: list[int]
+    places: list[tuple[int, int]]
+    blocks: list[_Block]
+    top_springs: dict[int, tuple[int, int]]
     released: int
     coordinate: list[int] | None = None
     captured: float = 0.0
     released_energy: float = 0.0
+
+    def block_of(self, segment: int) -> _Block:
+        """The block whose object holds the bushing from ``segment - 1`` up to ``segment``."""
+        # every block but the last is full
+        return self.blocks[(segment - 1) // self.blocks[0].size]
+
+    def spring_of(self, segment: int) -> tuple[int, int]:
+        """The (spring, marker) that can hold ``segment`` as the top segment."""
+        return self.top_springs[self.places[segment][0]]
 
 
 class ExudynBackend:
@@ -102,14 +204,24 @@ class ExudynBackend:
     keep_states : bool
         Keep the state of every hanging segment at each sample in ``RunRecord.states``
         (for energy balances; costs memory and time on long runs).
+    block_segments : int
+        Segments per block (see the module docstring); the results do not depend on it
+        beyond rounding.
     """
 
     name = "exudyn"
 
-    def __init__(self, threads: int = 1, show_timers: bool = False, keep_states: bool = False):
+    def __init__(
+        self,
+        threads: int = 1,
+        show_timers: bool = False,
+        keep_states: bool = False,
+        block_segments: int = BLOCK_SEGMENTS,
+    ):
         self.threads = threads
         self.show_timers = show_timers
         self.keep_states = keep_states
+        self.block_segments = block_segments
 
     def run(self, model: ChainModel, progress: Progress | None = None) -> RunRecord:
         exu = import_exudyn()
@@ -118,7 +230,7 @@ class ExudynBackend:
         ropes = self._build(exu.itemInterface, exu, mbs, model)
         mbs.Assemble()
         for rope in ropes:
-            rope.coordinate = [mbs.GetNodeODE2Index(n) for n in rope.nodes]
+            rope.coordinate = [mbs.GetNodeODE2Index(node) + j for node, j in rope.places]
         record = RunRecord()
         # a stop signal becomes a flag the step callback polls: raised inside Exudyn's
         # C++ loop it would abort the solve and lose the samples
@@ -157,50 +269,86 @@ class ExudynBackend:
                 nodeNumbers=ends, massMatrix=exu.MatrixContainer(end_mass), forceVector=[0.0, 0.0]
             )
         )
+        # the block objects' Jacobian is K + factor D, added by Exudyn itself once a
+        # Jacobian function is given (without one it differentiates numerically)
+        no_extra = exu.MatrixContainer()
+        no_extra.Initialize(0, 0, False)
+
+        def bushing_jacobian(mbs, t, item, q, q_t, factor, factor_t):
+            return no_extra
+
         ropes = []
         for i, chain in enumerate(model.ropes):
             released, depth, speed = initial[i]
-            nodes = [ends[i]]
-            for c in range(1, chain.segments):
-                hanging = c < released
-                node = mbs.AddNode(
-                    items.Node1D(
-                        referenceCoordinates=[0.0],
-                        initialCoordinates=[depth[c] if hanging else -chain.wound_offset[c]],
-                        initialVelocities=[speed if hanging else 0.0],
+            start = -chain.wound_offset
+            start[:released] = depth[:released]
+            velocity = np.zeros(chain.segments)
+            velocity[:released] = speed
+            # (node, coordinate) of every segment; segment 1 is the rope end
+            places = [(ends[i], 0)]
+            blocks = []
+            for first in range(1, chain.segments, self.block_segments):
+                size = min(self.block_segments, chain.segments - first)
+                # a block's last segment is a Node1D of its own, so the block above
+                # shares one coordinate with it, not a whole node
+                last = first + size - 1
+                nodes = [places[-1][0]]
+                if size > 1:
+                    nodes.append(
+                        mbs.AddNode(
+                            items.NodeGenericODE2(
+                                numberOfODE2Coordinates=size - 1,
+                                referenceCoordinates=[0.0] * (size - 1),
+                                initialCoordinates=start[first:last].tolist(),
+                                initialCoordinates_t=velocity[first:last].tolist(),
+                            )
+                        )
+                    )
+                    places += [(nodes[-1], j) for j in range(size - 1)]
+                nodes.append(
+                    mbs.AddNode(
+                        items.Node1D(
+                            referenceCoordinates=[0.0],
+                            initialCoordinates=[start[last]],
+                            initialVelocities=[velocity[last]],
+                        )
                     )
                 )
-                mbs.AddObject(items.Mass1D(nodeNumber=node, mass=chain.segment_mass))
-                nodes.append(node)
-            markers = [
-                mbs.AddMarker(items.MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
-                for node in nodes
-            ]
-            bushings = [
-                mbs.AddObject(
-                    items.CoordinateSpringDamper(
-                        markerNumbers=[markers[c + 1], markers[c]],
-                        stiffness=chain.axial_stiffness,
-                        damping=chain.bushing_damping,
-                        offset=chain.segment_length,
-                        activeConnector=c + 1 < released,
+                places.append((nodes[-1], 0))
+                block = _Block.of(chain, first, size)
+                stiffness, damping, force = block.matrices(exu, released)
+                block.item = mbs.AddObject(
+                    items.ObjectGenericODE2(
+                        nodeNumbers=nodes,
+                        massMatrix=block.mass_matrix(exu, chain.segment_mass),
+                        stiffnessMatrix=stiffness,
+                        dampingMatrix=damping,
+                        forceVector=force,
+                        jacobianUserFunction=bushing_jacobian,
                     )
                 )
-                for c in range(len(nodes) - 1)
-            ]
-            # the Ext variant has a velocity offset: the anchor moves with the sheave
-            top_springs = [
-                mbs.AddObject(
+                blocks.append(block)
+            rope = _RopeItems(places, blocks, {}, released)
+            top_node, top_coordinate = places[released - 1]
+            # one top spring per node; its marker's coordinate follows the top segment
+            # within the node
+            for node in dict.fromkeys(node for node, _ in places):
+                marker = mbs.AddMarker(
+                    items.MarkerNodeCoordinate(
+                        nodeNumber=node, coordinate=top_coordinate if node == top_node else 0
+                    )
+                )
+                # the Ext variant has a velocity offset: the anchor moves with the sheave
+                spring = mbs.AddObject(
                     items.CoordinateSpringDamperExt(
-                        markerNumbers=[ground_marker, markers[c]],
+                        markerNumbers=[ground_marker, marker],
                         stiffness=chain.axial_stiffness,
                         damping=chain.bushing_damping,
-                        activeConnector=c == released - 1,
+                        activeConnector=node == top_node,
                     )
                 )
-                for c in range(len(nodes) - 1)
-            ]
-            ropes.append(_RopeItems(nodes, bushings, top_springs, released))
+                rope.top_springs[node] = (spring, marker)
+            ropes.append(rope)
         return ropes
 
     def _settings(self, exu, model: ChainModel):
@@ -248,6 +396,9 @@ class _StepControl:
         self.error: Exception | None = None
         self.next_progress = 0.0
         self.ends = [rope.coordinate[0] for rope in ropes]
+        # ODE2 index -> (depth, speed) in the falling frame of the segments released at
+        # this step, until they are written
+        self.released_states: dict[int, tuple[float, float]] = {}
         # after 160 s the frame has fallen 126 km; doubles still resolve 3e-11 m there,
         # far below the millimetre stretch of a bushing
         self.fall = 0.5 * model.gravity * model.step_times**2
@@ -262,7 +413,7 @@ class _StepControl:
         # the whole segment's spring keeps its stiffness; the exact span's changes
         self.top_stiffness = top.stiffness.tolist() if model.top_segment == "exact" else None
         self.top_damping = top.damping.tolist()
-        self.springs = [rope.top_springs[rope.released - 1] for rope in ropes]
+        self.springs = [rope.spring_of(rope.released - 1)[0] for rope in ropes]
         # the solver evaluates initial accelerations before the first callback
         for i in range(2):
             self._drive(i, 0)
@@ -294,6 +445,9 @@ class _StepControl:
                 return False
             for i in range(2):
                 self._switch_due(i, k)
+            if self.released_states:
+                self._set_released_states()
+            for i in range(2):
                 self._drive(i, k + 1)
             if self.refresh[k]:
                 mbs.solverSignalJacobianUpdate = True
@@ -378,6 +532,9 @@ class _StepControl:
     def _fixed_state(self, i: int, c: int, k: int) -> tuple[float, float]:
         """Depth and speed of segment c (0-based) of rope i at t_k, fixed frame."""
         data, index = self.mbs.systemData, self.ropes[i].coordinate[c]
+        if index in self.released_states:
+            depth, speed = self.released_states[index]
+            return depth + self.fall[k], speed + self.fall_rate[k]
         return (
             float(data.GetODE2Coordinates()[index] + self.fall[k]),
             float(data.GetODE2Coordinates_t()[index] + self.fall_rate[k]),
@@ -385,19 +542,45 @@ class _StepControl:
 
     def _release(self, i: int, k: int) -> None:
         """Segment ``released`` (0-based) leaves the sheave at t_k (see ``release_state``)."""
-        mbs, rope, chain = self.mbs, self.ropes[i], self.model.ropes[i]
+        rope, chain = self.ropes[i], self.model.ropes[i]
         c = rope.released
-        if c >= len(rope.nodes) - 1:
+        if c >= len(rope.coordinate) - 1:
             raise HoistError(f"rope {i + 1}: ran out of modelled segments at t = {self.time} s")
         below_depth, below_speed = self._fixed_state(i, c - 1, k)
         depth, speed = chain.release_state(
             self.model.pay_out[i, k], self.model.pay_out_rate[i, k], c + 1, below_depth, below_speed
         )
         rope.released_energy += chain.segment_energy(below_depth, depth, speed)
-        data = mbs.systemData
+        self.released_states[rope.coordinate[c]] = (depth - self.fall[k], speed - self.fall_rate[k])
+        self._move_top(i, c - 1, c)
+        rope.released = c + 1
+        self._set_bushings(rope.block_of(c), rope.released)
+
+    def _capture(self, i: int, k: int) -> None:
+        """The top segment reaches the sheave at t_k and leaves the hanging rope.
+
+        Its state is left alone: unconnected, nothing acts on it until a release sets
+        it again. What it takes out of the hanging rope is added to ``captured``.
+        """
+        rope = self.ropes[i]
+        c = rope.released - 1
+        if c < 1:
+            raise HoistError(f"rope {i + 1}: the rope end reached the sheave at t = {self.time} s")
+        depth, speed = self._fixed_state(i, c, k)
+        below_depth, _ = self._fixed_state(i, c - 1, k)
+        rope.captured += self.model.ropes[i].segment_energy(below_depth, depth, speed)
+        self._move_top(i, c, c - 1)
+        rope.released = c
+        self._set_bushings(rope.block_of(c), rope.released)
+
+    def _set_released_states(self) -> None:
+        """Write the states of the segments released at this step (of both ropes at once:
+        Exudyn sets only whole state vectors)."""
+        data = self.mbs.systemData
         q, v = data.GetODE2Coordinates(), data.GetODE2Coordinates_t()
-        q[rope.coordinate[c]] = depth - self.fall[k]
-        v[rope.coordinate[c]] = speed - self.fall_rate[k]
+        for index, (depth, speed) in self.released_states.items():
+            q[index], v[index] = depth, speed
+        self.released_states.clear()
         # the step starts from StartOfStep: setting only Current makes the modified
         # Newton method converge to a wrong state (a 28 m/s^2 spike at each release)
         # (plain lists: Exudyn converts them three times faster than numpy arrays)
@@ -406,30 +589,24 @@ class _StepControl:
         for configuration in (types.Current, types.StartOfStep):
             data.SetODE2Coordinates(q, configuration)
             data.SetODE2Coordinates_t(v, configuration)
-        mbs.SetObjectParameter(rope.top_springs[c - 1], "activeConnector", False)
-        mbs.SetObjectParameter(rope.bushings[c - 1], "activeConnector", True)
-        mbs.SetObjectParameter(rope.top_springs[c], "activeConnector", True)
-        rope.released = c + 1
-        self.springs[i] = rope.top_springs[c]
 
-    def _capture(self, i: int, k: int) -> None:
-        """The top segment reaches the sheave at t_k and leaves the hanging rope.
-
-        Its state is left alone: unconnected, nothing acts on it until a release sets
-        it again. What it takes out of the hanging rope is added to ``captured``.
-        """
+    def _move_top(self, i: int, old: int, new: int) -> None:
+        """Move rope i's top spring from segment ``old`` to ``new``: its marker within a
+        node, or the spring of the next node."""
         mbs, rope = self.mbs, self.ropes[i]
-        c = rope.released - 1
-        if c < 1:
-            raise HoistError(f"rope {i + 1}: the rope end reached the sheave at t = {self.time} s")
-        depth, speed = self._fixed_state(i, c, k)
-        below_depth, _ = self._fixed_state(i, c - 1, k)
-        rope.captured += self.model.ropes[i].segment_energy(below_depth, depth, speed)
-        mbs.SetObjectParameter(rope.top_springs[c], "activeConnector", False)
-        mbs.SetObjectParameter(rope.bushings[c - 1], "activeConnector", False)
-        mbs.SetObjectParameter(rope.top_springs[c - 1], "activeConnector", True)
-        rope.released = c
-        self.springs[i] = rope.top_springs[c - 1]
+        spring, marker = rope.spring_of(new)
+        mbs.SetMarkerParameter(marker, "coordinate", rope.places[new][1])
+        if spring != self.springs[i]:
+            mbs.SetObjectParameter(self.springs[i], "activeConnector", False)
+            mbs.SetObjectParameter(spring, "activeConnector", True)
+        self.springs[i] = spring
+
+    def _set_bushings(self, block: _Block, released: int) -> None:
+        """Give ``block`` the bushings of a rope with ``released`` hanging segments."""
+        stiffness, damping, force = block.matrices(self.exu, released)
+        self.mbs.SetObjectParameter(block.item, "stiffnessMatrix", stiffness)
+        self.mbs.SetObjectParameter(block.item, "dampingMatrix", damping)
+        self.mbs.SetObjectParameter(block.item, "forceVector", force)
 
     def _drive(self, i: int, k: int) -> None:
         """Set the top spring of rope i to the model's values over the step ending at t_k."""
