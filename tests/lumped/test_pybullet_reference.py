@@ -14,15 +14,16 @@ physics (the time error alone is 4e-4 at 2 ms) fails it.
 import importlib.util
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from hoist import lumped
 
-DATA = Path(__file__).with_name("data")
-spec = importlib.util.spec_from_file_location("make_ref", DATA / "make_pybullet_reference.py")
-make_ref = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(make_ref)
+spec = importlib.util.spec_from_file_location(
+    "reference_runs", Path(__file__).with_name("data") / "reference_runs.py"
+)
+runs = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(runs)
+make_ref = runs.script("make_pybullet_reference.py")
 
 pytestmark = pytest.mark.pybullet
 pytest.importorskip("pybullet")
@@ -30,18 +31,9 @@ pytest.importorskip("pybullet")
 
 @pytest.fixture(scope="module")
 def reference():
-    with np.load(DATA / "pybullet_reference.npz") as data:
-        return dict(data)
+    return runs.read("pybullet_reference.npz")
 
 
 @pytest.mark.parametrize("case", sorted(make_ref.cases()))
 def test_backend_reproduces_the_earlier_axial_results(case, reference):
-    history = lumped.simulate(make_ref.cases()[case])
-    np.testing.assert_array_equal(history.t, reference[f"{case}/t"])
-    for channel in make_ref.CHANNELS:
-        old, new = reference[f"{case}/{channel}"], history[channel]
-        gap = np.linalg.norm(new - old) / np.linalg.norm(old)
-        assert gap <= 1e-5, f"{channel}: relative L2 {gap:.2e}, tol 1e-5"
-    for key in make_ref.META:
-        old = reference[f"{case}/meta/{key}"]
-        np.testing.assert_allclose(np.asarray(history.meta[key], dtype=float), old, rtol=1e-5)
+    runs.assert_reproduces(lumped.simulate(make_ref.cases()[case]), case, reference, 1e-5)

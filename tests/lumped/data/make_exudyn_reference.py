@@ -7,21 +7,9 @@ scheduled drive); rerun only to extend the cases, from that commit:
     python tests/lumped/data/make_exudyn_reference.py
 """
 
-from pathlib import Path
+from reference_runs import WOBBLE, write
 
-import numpy as np
-
-from hoist import lumped
-from hoist.core.scenario import Excitation, load_scenario
-
-WOBBLE = tuple(
-    Excitation(kind="sine", amplitude=(0.01,), frequency=(0.8,), phase=(0.0,), index=i)
-    for i in range(2)
-)
-#: channels compared
-CHANNELS = ("u1", "u2", "ac", "T1", "T2", "Ttop1", "Ttop2", "released1", "released2")
-#: numbers from the run's meta data compared
-META = ("releases", "captures", "release_energy_J", "capture_energy_J", "steps")
+from hoist.core.scenario import load_scenario
 
 
 def cases():
@@ -43,18 +31,5 @@ def cases():
     }
 
 
-def main() -> None:
-    out = {}
-    for name, scenario in cases().items():
-        history = lumped.simulate(scenario)
-        out[f"{name}/t"] = history.t
-        for channel in CHANNELS:
-            out[f"{name}/{channel}"] = history[channel]
-        for key in META:
-            out[f"{name}/meta/{key}"] = np.asarray(history.meta[key], dtype=float)
-        print(name, history.t[-1], history.meta["steps"], history.meta["wall_time_s"])
-    np.savez_compressed(Path(__file__).with_name("exudyn_reference.npz"), **out)
-
-
 if __name__ == "__main__":
-    main()
+    write(cases(), "exudyn_reference.npz")

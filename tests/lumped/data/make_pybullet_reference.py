@@ -1,5 +1,6 @@
 """Write pybullet_reference.npz: short runs of the PyBullet backend kept as the reference
-that tests/lumped/test_pybullet_reference.py compares the backend with.
+that tests/lumped/test_pybullet_reference.py compares the backend with (the axial
+channels of reference_runs.py; the lateral w1, w2 are not kept, see the test).
 
 Generated once with the backend of commit 6ace2a9 (before the banded solve, the one-map
 loads and the pendulum torques in the implicit solve); rerun only to extend the cases,
@@ -8,21 +9,9 @@ from that commit:
     python tests/lumped/data/make_pybullet_reference.py
 """
 
-from pathlib import Path
+from reference_runs import WOBBLE, write
 
-import numpy as np
-
-from hoist import lumped
-from hoist.core.scenario import Excitation, load_scenario
-
-WOBBLE = tuple(
-    Excitation(kind="sine", amplitude=(0.01,), frequency=(0.8,), phase=(0.0,), index=i)
-    for i in range(2)
-)
-#: channels compared (the axial ones; the lateral w1, w2 are not: see the test)
-CHANNELS = ("u1", "u2", "ac", "T1", "T2", "Ttop1", "Ttop2", "released1", "released2")
-#: numbers from the run's meta data compared
-META = ("releases", "captures", "release_energy_J", "capture_energy_J", "steps")
+from hoist.core.scenario import load_scenario
 
 
 def cases():
@@ -47,18 +36,5 @@ def cases():
     }
 
 
-def main() -> None:
-    out = {}
-    for name, scenario in cases().items():
-        history = lumped.simulate(scenario)
-        out[f"{name}/t"] = history.t
-        for channel in CHANNELS:
-            out[f"{name}/{channel}"] = history[channel]
-        for key in META:
-            out[f"{name}/meta/{key}"] = np.asarray(history.meta[key], dtype=float)
-        print(name, history.t[-1], history.meta["steps"], history.meta["wall_time_s"])
-    np.savez_compressed(Path(__file__).with_name("pybullet_reference.npz"), **out)
-
-
 if __name__ == "__main__":
-    main()
+    write(cases(), "pybullet_reference.npz")
