@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import sys
 from dataclasses import dataclass
 from pathlib import Path
@@ -141,21 +140,19 @@ RUN_COMMANDS: dict[str, tuple[str, tuple[Option, ...]]] = {
 def run_scenario(args) -> Scenario:
     """The scenario ``hoist run MODEL`` runs: the file's, with the options given.
 
-    The lumped options count as keys the file set, so the backend's own defaults
-    (:meth:`~hoist.core.description.LumpedSettings.for_backend`) fill only the others:
-    ``--backend pybullet`` brings PyBullet's segment length, ``--top-segment exact``
-    the step of the exact top segment, unless ``--time-step`` is given.
+    The lumped options count as keys the file set (``Scenario.replace`` records them),
+    so the backend's own defaults
+    (:meth:`~hoist.core.description.LumpedSettings.for_backend`) then fill only the
+    others: ``--backend pybullet`` brings PyBullet's segment length, ``--top-segment
+    exact`` the step of the exact top segment, unless ``--time-step`` is given.
     """
     model = MODEL_INFO[args.model]
     scenario = with_output(load_scenario(args.scenario), args)
-    given = set()
     for option in RUN_COMMANDS.get(model.name, ("", ()))[1]:
         section = option.section or model.section
         scenario = apply(scenario, section, **{option.key: getattr(args, option.key)})
-        if section == "lumped" and getattr(args, option.key) is not None:
-            given.add(option.key)
-    if given:
-        lumped = dataclasses.replace(scenario.lumped, given=scenario.lumped.given | given)
+    if model.section == "lumped":
+        lumped = scenario.lumped
         scenario = scenario.replace(None, lumped=lumped.for_backend(lumped.backend))
     return scenario
 
