@@ -10,7 +10,7 @@ import numpy as np
 
 from hoist.core.scenario import load_scenario
 from hoist.galerkin import natural_frequencies, simulate
-from hoist.galerkin.analytic import rope_frequencies
+from hoist.core.analytic import rope_frequencies
 from hoist.validate.metrics import rel_l2
 
 

@@ -20,8 +20,7 @@ from bench_lumped import agreement
 from common import converged_galerkin, measure, row
 
 from hoist import lumped
-from hoist.core.description import LumpedSettings
-from hoist.core.scenario import load_scenario
+from hoist.core.scenario import LumpedSettings, load_scenario
 
 SUITES = Path(__file__).resolve().parents[1] / "validate" / "suites"
 PRESETS = ("paper-fig6", "paper-fig7", "paper-fig9", "paper-fig13", "paper-fig14")

@@ -148,7 +148,7 @@ def load_reference(mapping, scenario: Scenario | str | Path | None = None) -> Ti
 
     Parameters
     ----------
-    mapping : hoist.core.mapping.Mapping, str or Path
+    mapping : hoist.reference.mapping.Mapping, str or Path
         The mapping, or its TOML file (keys: ``docs/mapping.md``).
     scenario : Scenario, str or Path, optional
         The scenario it will be compared on: samples outside its 0 to t_end are dropped

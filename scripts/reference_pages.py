@@ -2,8 +2,9 @@
 docs/sweep.md, docs/mapping.md) from the declarations, and the command pages (docs/cli/)
 from the argparse parsers.
 
-Run from the repository root after changing a declaration in hoist/core/description.py,
-hoist/core/inputs.py or hoist/core/mapping.py, or an option of a command:
+Run from the repository root after changing a declaration in hoist/core/scenario/,
+validate/suite.py, hoist/studies/sweep/file.py or hoist/reference/mapping.py, or an option of
+a command:
 
     python scripts/reference_pages.py
 
@@ -14,8 +15,7 @@ committed page is out of date.
 from pathlib import Path
 
 from hoist.cli import build_parser
-from hoist.cli.reference import cli_pages
-from hoist.core.inputs import INPUT_FILES, reference_markdown
+from hoist.cli.reference import INPUT_FILES, cli_pages, reference_markdown
 
 ROOT = Path(__file__).resolve().parents[1]
 

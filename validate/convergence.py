@@ -18,10 +18,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hoist.core.description import REFERENCE_PAIR_OF
 from hoist.core.models import MODEL_INFO, MODELS
 from hoist.core.results import TimeHistory
-from hoist.core.scenario import Scenario, whole_multiple
+from hoist.core.scenario import REFERENCE_PAIR_OF, Scenario, whole_multiple
 from hoist.validate.metrics import correlation, rel_l2
 
 #: the channels the study compares

@@ -16,11 +16,10 @@ from pathlib import Path
 import numpy as np
 
 from hoist.core.channels import COMPARED_CHANNEL_INFO, COMPARED_CHANNELS, METRIC_INFO, METRICS
-from hoist.core.description import REFERENCE_PAIRS
 from hoist.core.errors import HoistError, ScenarioError
 from hoist.core.files import atomic_open
 from hoist.core.models import MODELS
-from hoist.core.scenario import Gate, Scenario
+from hoist.core.scenario import REFERENCE_PAIRS, Gate, Scenario
 from hoist.validate.metrics import COMPUTATIONS, FILTERED_CHANNELS, SYMMETRIC_METRICS, Comparison
 
 #: the gates used when a scenario names none
@@ -142,7 +141,7 @@ def check(
 ) -> list[GateResult]:
     """Evaluate every gate on the comparison its ``pair`` names.
 
-    ``comparisons`` maps a pair name (see :data:`hoist.core.description.COMPARED_PAIRS`)
+    ``comparisons`` maps a pair name (see :data:`hoist.core.scenario.COMPARED_PAIRS`)
     to its comparison; a single Comparison is the pair "models". A gate on a channel
     the comparison lacks (a stored result without Ttop1, Ttop2) raises HoistError.
     """

@@ -15,7 +15,6 @@ from pathlib import Path
 import numpy as np
 
 from hoist.core import interrupt
-from hoist.core.description import REFERENCE, REFERENCE_PAIR_OF, SIDES
 from hoist.core.errors import HoistError, ScenarioError, SimulationError
 from hoist.core.models import MODEL_INFO, MODELS
 from hoist.core.overrides import compared_settings, perturbed
@@ -31,7 +30,7 @@ from hoist.core.provenance import (
     shown,
 )
 from hoist.core.results import TimeHistory
-from hoist.core.scenario import Scenario, whole_multiple
+from hoist.core.scenario import REFERENCE, REFERENCE_PAIR_OF, SIDES, Scenario, whole_multiple
 from hoist.core.schema import read_section
 from hoist.validate.convergence import (
     ConvergenceStudy,

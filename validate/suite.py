@@ -1,6 +1,6 @@
 """Suites: lists of validation cases in a TOML file, run one after the other.
 
-A suite file (keys declared in :class:`hoist.core.inputs.SuiteFile`, reference page
+A suite file (keys declared in :class:`SuiteFile`, reference page
 ``docs/suite.md``) has a ``description`` and ``[[case]]`` tables::
 
     [[case]]
@@ -23,18 +23,83 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from hoist.core import interrupt
-from hoist.core.errors import HoistError, SimulationError
-from hoist.core.files import atomic_open, staged_folder
-from hoist.core.inputs import Case, SuiteFile
-from hoist.core.mapping import load_mapping
+from hoist.core.errors import HoistError, ScenarioError, SimulationError
+from hoist.core.files import atomic_open, safe_name, staged_folder
 from hoist.core.overrides import perturbed
 from hoist.core.scenario import load_scenario
-from hoist.core.schema import read_toml
+from hoist.core.schema import Section, bind, read_toml, setting
+from hoist.reference.mapping import load_mapping
 
 if TYPE_CHECKING:
     from hoist.validate.runner import Validation
 
 TIERS = ("ci", "full")
+
+EXPECTATIONS = {
+    "pass": "every gate holds and the models converge",
+    "fail": "a negative control: the check must catch the error the case puts in",
+}
+
+
+def _case_name(key: str, name: str) -> None:
+    safe_name(name, key)  # it names the case's folder and files
+
+
+@dataclass(frozen=True)
+class SuiteCase(Section):
+    """One validation case of a suite: a scenario checked as ``hoist validate`` would."""
+
+    name: str = setting("string", "Case name; names its report folder", check=_case_name)
+    scenario: str = setting(
+        "string", "Scenario file (relative to the suite file) or preset name", nonempty="a path"
+    )
+    expect: str = setting("string", "The verdict the case must give", "pass", choices=EXPECTATIONS)
+    convergence: bool | None = setting(
+        "boolean",
+        "Run the convergence study",
+        None,
+        optional=True,
+        placeholder="left out: as the scenario's [validate] convergence says",
+    )
+    perturb: tuple[str, ...] = setting(
+        "strings",
+        "One-model changes, each MODEL:KEY=VALUE as in hoist validate --perturb, e.g. "
+        "'lumped:rope.axial_stiffness=[5.4e8, 5.4e8]'",
+        (),
+    )
+    reference: Path | None = setting(
+        "path",
+        "A foreign result compared as a third side, as hoist validate --reference: a "
+        "mapping file (docs/mapping.md) or a result of hoist import, relative to the suite "
+        "file",
+        None,
+        optional=True,
+        placeholder="left out: the two models only",
+    )
+    index: int = 0  # position among the [[case]] tables, for messages
+
+
+@dataclass(frozen=True, kw_only=True)
+class SuiteFile(Section):
+    """A named list of validation cases, run one after the other by ``hoist suite``.
+
+    Tolerances stay in the scenario files; the suite only says what to run.
+    """
+
+    description: str = setting("string", "One line about the suite", "")
+    cases: tuple[SuiteCase, ...] = setting(
+        "tables", "The cases, in the order they run", toml="case", table=SuiteCase, required=True
+    )
+
+    def _check(self) -> None:
+        if not self.cases:
+            raise ScenarioError("case", "lists no [[case]]")
+        names = [c.name for c in self.cases]
+        if len(set(names)) != len(names):
+            raise ScenarioError("case", "case names must be unique (they name folders)")
+
+
+bind(SuiteFile)
 
 
 @dataclass(frozen=True)
@@ -43,7 +108,7 @@ class Suite:
 
     path: Path
     description: str
-    cases: tuple[Case, ...]
+    cases: tuple[SuiteCase, ...]
 
 
 def suite_path(tier: str) -> Path:
@@ -54,7 +119,7 @@ def suite_path(tier: str) -> Path:
 
 
 def load_suite(path: Path) -> Suite:
-    """Read and check a suite file (keys declared in :class:`hoist.core.inputs.SuiteFile`).
+    """Read and check a suite file (keys declared in :class:`SuiteFile`).
 
     Each case's scenario (relative to the suite file, or a preset) is read, compared as
     ``hoist validate`` would, and its perturbations applied, so a bad one is refused
@@ -90,7 +155,7 @@ class CaseOutcome:
 
     Attributes
     ----------
-    case : Case
+    case : SuiteCase
     passed : bool
         The check's own verdict (gates, convergence, validity and rope criteria); False
         on an error.
@@ -106,7 +171,7 @@ class CaseOutcome:
         files (:mod:`hoist.validate.outputs.junit`, :mod:`hoist.validate.outputs.summary`).
     """
 
-    case: Case
+    case: SuiteCase
     passed: bool
     wall_time_s: float
     summary: str
@@ -150,7 +215,7 @@ def write_summary(outcomes: list[CaseOutcome], path: Path) -> Path:
     return path
 
 
-def run_case(case: Case, out: Path, report: bool = True) -> CaseOutcome:
+def run_case(case: SuiteCase, out: Path, report: bool = True) -> CaseOutcome:
     """Validate one case, writing results and (with ``report``) the PDF into ``out/name``."""
     from hoist.validate.outputs.exports import keep_interrupted, write_results
     from hoist.validate.runner import compared_scenario, validate_scenario

@@ -149,7 +149,7 @@ def input_steps(scenario) -> list[tuple[str, dict]]:
         Draw name -> the dotted-key values of that step. A step goes up by one standard
         deviation, or down where up would leave the distribution's range.
     """
-    from hoist.core.description import uncertain_key
+    from hoist.core.scenario import uncertain_key
 
     steps = []
     for item in scenario.uncertainty.inputs:
@@ -385,7 +385,7 @@ def reference_statements(
     notes : list of str
         For the reader, each naming the pair.
     """
-    from hoist.core.description import REFERENCE_PAIR_OF
+    from hoist.core.scenario import REFERENCE_PAIR_OF
     from hoist.validate.convergence import STUDIED, STUDIED_METRIC, _distance, relative_noise
     from hoist.validate.metrics import compare_pair
 

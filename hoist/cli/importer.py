@@ -13,8 +13,8 @@ from pathlib import Path
 from hoist.cli.options import print_lines
 from hoist.core.errors import EXIT_OK, HoistError
 from hoist.core.files import check_writable_file, refuse_overwriting_inputs
-from hoist.core.mapping import load_mapping
 from hoist.core.scenario import load_scenario
+from hoist.reference.mapping import load_mapping
 
 
 def cmd_import(args) -> int:

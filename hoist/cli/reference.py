@@ -1,11 +1,109 @@
-"""The command reference pages of the documentation site, written from the argparse parsers
-of :func:`hoist.cli.build_parser`, so that ``hoist COMMAND --help`` and its page cannot
-differ (``python scripts/reference_pages.py`` writes them, tests/hoist/test_cli_reference.py
-fails while one is out of date)."""
+"""The reference pages of the documentation site, generated so that they cannot differ
+from what they describe: one page per kind of input file, from its declarations
+(:data:`INPUT_FILES`), and the command pages, from the argparse parsers of
+:func:`hoist.cli.build_parser` (``hoist COMMAND --help``). ``python
+scripts/reference_pages.py`` writes them; tests/core/test_core_schema.py and
+tests/hoist/test_cli_reference.py fail while one is out of date.
+
+A new kind of input file is declared in its own package as a
+:class:`~hoist.core.schema.Section` tree and registered here with one
+:class:`InputFile` entry.
+"""
 
 from __future__ import annotations
 
 import argparse
+from dataclasses import dataclass
+
+from hoist.core.scenario import Scenario
+from hoist.core.schema import reference_markdown as page
+from hoist.reference.mapping import REFERENCE_INTRO as MAPPING_INTRO
+from hoist.reference.mapping import Mapping
+from hoist.studies.sweep.file import SweepFile
+from hoist.validate.suite import SuiteFile
+
+#: the command that rewrites the reference pages from the declarations
+REFERENCE_COMMAND = "python scripts/reference_pages.py"
+
+_GENERATED = f"""
+This page is generated from the declarations in the code by `{REFERENCE_COMMAND}`:
+do not edit it by hand (a test fails when it is out of date). Units are SI. Keys not
+listed are refused (with a did-you-mean hint), missing required keys are named, and
+impossible values are rejected before any run with a one-line message naming the file,
+the key and the reason.
+"""
+
+
+@dataclass(frozen=True)
+class InputFile:
+    """One kind of input file.
+
+    Attributes
+    ----------
+    name : str
+        What the file is, in messages ("scenario", "suite", "sweep").
+    root : type
+        The :class:`~hoist.core.schema.Section` of the whole file.
+    title : str
+        Title of its reference page.
+    page : str
+        The reference page, relative to the repository root.
+    intro : str
+        What the page says before the tables.
+    """
+
+    name: str
+    root: type
+    title: str
+    page: str
+    intro: str
+
+
+#: every kind of input file, with its reference page
+INPUT_FILES: dict[str, InputFile] = {
+    f.name: f
+    for f in (
+        InputFile(
+            "scenario",
+            Scenario,
+            "Scenario file reference",
+            "docs/scenario.md",
+            "Every key of a scenario file." + _GENERATED + "`hoist scenario SCENARIO` "
+            "prints a scenario with every key resolved to its value or default. Where a key "
+            'has a placeholder value (0, `""`, or leaving the key out), the meaning column '
+            "says what it means.",
+        ),
+        InputFile(
+            "suite",
+            SuiteFile,
+            "Suite file reference",
+            "docs/suite.md",
+            "Every key of a suite file (`hoist suite --file SUITE`; the shipped tiers are "
+            "`validate/suites/ci.toml` and `full.toml`)." + _GENERATED,
+        ),
+        InputFile(
+            "sweep",
+            SweepFile,
+            "Sweep spec reference",
+            "docs/sweep.md",
+            "Every key of a sweep spec (`hoist sweep SPEC --out DIR`)." + _GENERATED,
+        ),
+        InputFile(
+            "mapping",
+            Mapping,
+            "Reference mapping file",
+            "docs/mapping.md",
+            MAPPING_INTRO.replace("\n\n", _GENERATED + "\n", 1),
+        ),
+    )
+}
+
+
+def reference_markdown(name: str = "scenario") -> str:
+    """The reference page of the input file ``name`` (see :data:`INPUT_FILES`)."""
+    entry = INPUT_FILES[name]
+    return page(entry.root, entry.title, entry.intro)
+
 
 #: columns of the help text on the pages (argparse otherwise follows the terminal)
 WIDTH = 88

@@ -142,7 +142,7 @@ def run_scenario(args) -> Scenario:
 
     The lumped options count as keys the file set (``Scenario.replace`` records them),
     so the backend's own defaults
-    (:meth:`~hoist.core.description.LumpedSettings.for_backend`) then fill only the
+    (:meth:`~hoist.core.scenario.LumpedSettings.for_backend`) then fill only the
     others: ``--backend pybullet`` brings PyBullet's segment length, ``--top-segment
     exact`` the step of the exact top segment, unless ``--time-step`` is given.
     """

@@ -15,7 +15,6 @@ from pathlib import Path
 
 from hoist.cli.options import ci_options, print_lines, table_format_option, uncertainty_option
 from hoist.core import interrupt
-from hoist.core.description import REFERENCE, SIDES
 from hoist.core.errors import HoistError, SimulationError
 from hoist.core.files import (
     check_replaceable_folder,
@@ -28,10 +27,10 @@ from hoist.core.files import (
     staged_folder,
     staged_path,
 )
-from hoist.core.mapping import load_mapping
 from hoist.core.models import BACKENDS, MODEL_INFO, MODELS
 from hoist.core.results import TimeHistory
-from hoist.core.scenario import load_scenario, with_uncertainty
+from hoist.core.scenario import REFERENCE, SIDES, load_scenario, with_uncertainty
+from hoist.reference.mapping import load_mapping
 
 
 def refuse_inputs_in(folder: Path, inputs, option: str) -> None:
@@ -49,7 +48,7 @@ def validate_command(args) -> int:
     from hoist.validate.outputs.ci import CIFiles, validation_outcome
     from hoist.validate.outputs.exports import keep_interrupted, write_results
     from hoist.validate.runner import compared_scenario, terminal_lines, validate_scenario
-    from hoist.validate.suite import Case
+    from hoist.validate.suite import SuiteCase
 
     if args.no_report and args.report is not None:
         raise HoistError(f"--no-report and --report '{args.report}' contradict each other")
@@ -93,7 +92,7 @@ def validate_command(args) -> int:
         from hoist.reference import as_reference
 
         reference = as_reference(args.reference, scenario)
-    case = Case(
+    case = SuiteCase(
         scenario.name,
         args.scenario,
         "pass",

@@ -3,6 +3,11 @@
 A model or engine plugs in with one entry here: the command line, the validation and
 the lumped model's backend choice all read these tables. Nothing is imported until a
 run needs it, so listing the models costs no solver (and no Exudyn) import.
+
+The scenario's schema reads these tables (the models' names and sections, the backends'
+labels), so this module names the scenario and the backend protocol only in its
+docstrings: a ``scenario`` here is a :class:`~hoist.core.scenario.Scenario`, and a
+backend a :class:`~hoist.lumped.backend.LumpedBackend`.
 """
 
 from __future__ import annotations
@@ -11,15 +16,11 @@ import importlib
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from hoist.core import interrupt
 from hoist.core.errors import HoistError, SimulationError
-
-if TYPE_CHECKING:
-    from hoist.core.results import Progress, TimeHistory
-    from hoist.core.scenario import Scenario
-    from hoist.lumped.backend import LumpedBackend
+from hoist.core.results import Progress, TimeHistory
 
 
 @dataclass(frozen=True)
@@ -51,28 +52,28 @@ class Model:
     describe: Callable[[Any], str]
     describe_brief: Callable[[Any], str]
 
-    def settings(self, scenario: Scenario) -> Any:
+    def settings(self, scenario: Any) -> Any:
         """The model's section of ``scenario``."""
         return getattr(scenario, self.section)
 
-    def settings_line(self, scenario: Scenario, brief: bool = False) -> str:
+    def settings_line(self, scenario: Any, brief: bool = False) -> str:
         """The model's settings in ``scenario`` in one line (see :attr:`describe`)."""
         settings = self.settings(scenario)
         return self.describe_brief(settings) if brief else self.describe(settings)
 
-    def time_step(self, scenario: Scenario) -> float:
+    def time_step(self, scenario: Any) -> float:
         """The model's integrator step in ``scenario``, s."""
         return self.settings(scenario).time_step
 
-    def with_settings(self, scenario: Scenario, **changes) -> Scenario:
+    def with_settings(self, scenario: Any, **changes) -> Any:
         """``scenario`` with the model's section changed."""
         return scenario.replace(self.section, **changes)
 
-    def simulate(self, scenario: Scenario, progress: Progress | None = None) -> TimeHistory:
+    def simulate(self, scenario: Any, progress: Progress | None = None) -> TimeHistory:
         """Run the model on ``scenario`` (see the ``simulate`` of :attr:`module`)."""
         return importlib.import_module(self.module).simulate(scenario, progress=progress)
 
-    def check(self, scenario: Scenario) -> None:
+    def check(self, scenario: Any) -> None:
         """Refuse, before any model runs, a run of this model it cannot do (too big, an
         excitation its step cannot resolve): the ``check(scenario)`` of :attr:`module`,
         which its ``simulate`` also calls; a module without one checks nothing early."""
@@ -80,7 +81,7 @@ class Model:
         if check is not None:
             check(scenario)
 
-    def run(self, scenario: Scenario, label: str = "") -> TimeHistory:
+    def run(self, scenario: Any, label: str = "") -> TimeHistory:
         """Run the model on ``scenario`` behind a progress bar named ``label``, timing it.
 
         The wall time is stored as ``meta["wall_time_s"]`` and the model name as
@@ -147,11 +148,11 @@ class Backend:
     engine: str
     extra: str
 
-    def backend_class(self) -> Callable[..., LumpedBackend]:
+    def backend_class(self) -> Callable[..., Any]:
         """The backend class (its module imports the engine only when a run starts)."""
         return getattr(importlib.import_module(self.module), self.class_name)
 
-    def create(self, **options) -> LumpedBackend:
+    def create(self, **options) -> Any:
         """A backend instance, ``options`` passed to its class.
 
         Raises

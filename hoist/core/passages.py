@@ -64,7 +64,7 @@ def first_frequencies(scenario: Scenario, t: np.ndarray) -> np.ndarray:
 
     Returns an array of shape (2, len(t)) (the paper's Figs. 8 and 10).
     """
-    from hoist.galerkin.analytic import rope_first_frequency
+    from hoist.core.analytic import rope_first_frequency
 
     return np.array(
         [

@@ -16,8 +16,9 @@ OpenMDAO's ``options.declare``. From those declarations this module derives
   ``docs/scenario.md``, ``docs/suite.md``, ``docs/sweep.md`` (:func:`reference_markdown`).
 
 Nothing here knows about ropes: the declarations live with the dataclasses in
-:mod:`hoist.core.description` (scenarios) and :mod:`hoist.core.inputs` (suite files,
-sweep specs).
+:mod:`hoist.core.scenario` (scenarios), :mod:`hoist.validate.suite` (suite files),
+:mod:`hoist.studies.sweep.file` (sweep specs) and :mod:`hoist.reference.mapping` (mapping
+files).
 """
 
 from __future__ import annotations

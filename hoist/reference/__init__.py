@@ -1,8 +1,8 @@
 """Results of other codes and measurements as a side of the comparison.
 
-A mapping file (:mod:`hoist.core.mapping`, reference page ``docs/mapping.md``) names
+A mapping file (:mod:`hoist.reference.mapping`, reference page ``docs/mapping.md``) names
 a file, its format and its columns; one reader module per format of
-:data:`~hoist.core.mapping.FORMAT_INFO` (``adams_res``, ``adams_tab``, ``table``,
+:data:`~hoist.reference.mapping.FORMAT_INFO` (``adams_res``, ``adams_tab``, ``table``,
 ``matlab``) returns the columns, each ``read(path, requests)`` with
 :class:`~hoist.reference.columns.Request` in and :class:`~hoist.reference.columns.Column`
 out; :func:`load_reference` makes them a :class:`~hoist.core.results.TimeHistory`.

@@ -15,10 +15,10 @@ import numpy as np
 
 from hoist.core.channels import COMPARED_CHANNEL_INFO, COMPARED_CHANNELS
 from hoist.core.errors import MappingError
-from hoist.core.mapping import ChannelMap, Mapping, load_mapping
 from hoist.core.provenance import IMPORTED, file_sha256
 from hoist.core.results import TimeHistory
 from hoist.reference.columns import Request
+from hoist.reference.mapping import ChannelMap, Mapping, load_mapping
 from hoist.reference.units import to_si
 
 #: a step between two samples longer than this many median steps is a gap

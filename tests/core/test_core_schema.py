@@ -11,14 +11,13 @@ from pathlib import Path
 
 import pytest
 
+from hoist.cli.reference import INPUT_FILES, REFERENCE_COMMAND, reference_markdown
 from hoist.core import schema
 from hoist.core.errors import ScenarioError
-from hoist.core.inputs import INPUT_FILES, REFERENCE_COMMAND
 from hoist.core.scenario import (
     Rope,
     Scenario,
     load_scenario,
-    reference_markdown,
 )
 from hoist.core.schema import Section, read_toml, setting
 

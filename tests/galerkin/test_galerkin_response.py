@@ -8,7 +8,7 @@ import pytest
 from hoist.core.errors import ScenarioError
 from hoist.core.scenario import Excitation, load_scenario
 from hoist.galerkin import simulate
-from hoist.galerkin.analytic import quasi_static_end_offset
+from hoist.core.analytic import quasi_static_end_offset
 
 NONE = Excitation("none")
 

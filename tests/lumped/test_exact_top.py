@@ -94,8 +94,7 @@ def test_default_step_is_in_the_second_order_range():
     pytest.importorskip("exudyn")
     from pathlib import Path
 
-    from hoist.core.description import LumpedSettings
-    from hoist.core.scenario import load_scenario
+    from hoist.core.scenario import LumpedSettings, load_scenario
 
     suites = Path(__file__).resolve().parents[2] / "validate" / "suites"
     chain = load_scenario(suites / "ci-short-lowering.toml").replace(

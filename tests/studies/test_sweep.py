@@ -13,7 +13,7 @@ import pytest
 import hoist
 from hoist.cli import main
 from hoist.core.errors import ScenarioError
-from hoist.galerkin.analytic import quasi_static_end_offset
+from hoist.core.analytic import quasi_static_end_offset
 from hoist.studies.sweep import SweepTable, load_sweep, run_sweep
 from hoist.studies.sweep import run as sweep_run
 from hoist.studies.sweep.heatmap import write_heat_map

@@ -8,10 +8,9 @@ import pytest
 from scipy import integrate
 
 import hoist
-from hoist.core.description import Excitation
 from hoist.core.errors import ScenarioError
-from hoist.core.scenario import load_scenario, scenario_from_dict
-from hoist.galerkin.analytic import quasi_static_end_offset
+from hoist.core.scenario import Excitation, load_scenario, scenario_from_dict
+from hoist.core.analytic import quasi_static_end_offset
 from hoist.studies.uncertainty.design import make_design, unit_points
 from hoist.studies.uncertainty.statistics import (
     band,

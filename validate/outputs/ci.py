@@ -14,11 +14,11 @@ from pathlib import Path
 from hoist.core.errors import HoistError
 from hoist.core.files import check_writable_file, write_text
 from hoist.validate.runner import Validation
-from hoist.validate.suite import Case, CaseOutcome
+from hoist.validate.suite import CaseOutcome, SuiteCase
 
 
 def validation_outcome(
-    case: Case, validation: Validation | None, wall_time_s: float, crash: str = ""
+    case: SuiteCase, validation: Validation | None, wall_time_s: float, crash: str = ""
 ) -> CaseOutcome:
     """The outcome of ``hoist validate`` as a case, as :func:`hoist.validate.suite.run_case`
     gives it: an error when a result is partial or (``validation`` None) a run crashed

@@ -36,7 +36,7 @@ from xml.dom import minidom
 
 from junitparser import Error, Failure, JUnitXml, Skipped, TestCase, TestSuite
 
-from hoist.core.description import REFERENCE, REFERENCE_PAIRS
+from hoist.core.scenario import REFERENCE, REFERENCE_PAIRS
 from hoist.validate.convergence import ConvergenceStudy
 from hoist.validate.gate import GateResult, metric_unit
 from hoist.validate.suite import CaseOutcome

@@ -15,7 +15,7 @@ heatmap
     The heat map of result columns over two swept keys (matplotlib, lazily).
 """
 
-from hoist.core.inputs import toml_value
+from hoist.studies.sweep.file import toml_value
 from hoist.studies.sweep.run import SweepSummary, run_sweep
 from hoist.studies.sweep.spec import Case, SweepSpec, load_sweep
 from hoist.studies.sweep.table import SweepTable

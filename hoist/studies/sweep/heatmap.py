@@ -13,14 +13,14 @@ from pathlib import Path
 import numpy as np
 
 from hoist.core.files import atomic_paths
-from hoist.core.inputs import cell_text
+from hoist.studies.sweep.file import cell_text
 from hoist.studies.sweep.spec import SweepSpec
 from hoist.studies.sweep.table import COLUMN_UNITS
 
 
 def key_unit(key: str) -> str:
     """The unit of the dotted scenario ``key`` (``rope.damping``, ``excitation[0].frequency``)
-    as declared in :mod:`hoist.core.description`; "" when it has none."""
+    as declared in :mod:`hoist.core.scenario`; "" when it has none."""
     from hoist.core.scenario import Scenario
     from hoist.core.schema import declared, toml_key, walk
 

@@ -15,7 +15,7 @@ A sweep spec is a TOML file::
     [latin_hypercube.ranges]
     "lever.length" = [8.0, 12.0]
 
-Its keys are declared in :class:`hoist.core.inputs.SweepFile` (reference page
+Its keys are declared in :class:`hoist.studies.sweep.file.SweepFile` (reference page
 ``docs/sweep.md``) and read by :func:`hoist.core.schema.read_toml`; this module checks
 what needs the base scenario (the dotted keys, every case's values) and expands the
 cases.
@@ -32,7 +32,10 @@ from pathlib import Path
 from typing import Any
 
 from hoist.core.errors import ScenarioError
-from hoist.core.inputs import (
+from hoist.core.overrides import perturbed
+from hoist.core.scenario import Scenario, load_scenario
+from hoist.core.schema import read_toml
+from hoist.studies.sweep.file import (
     HeatMap,
     LatinHypercube,
     SweepFile,
@@ -41,9 +44,6 @@ from hoist.core.inputs import (
     quoted,
     toml_value,
 )
-from hoist.core.overrides import perturbed
-from hoist.core.scenario import Scenario, load_scenario
-from hoist.core.schema import read_toml
 from hoist.studies.sweep.table import RESULT_COLUMNS
 
 __all__ = ["Case", "HeatMap", "LatinHypercube", "SweepSpec", "load_sweep"]

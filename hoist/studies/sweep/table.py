@@ -10,8 +10,8 @@ from pathlib import Path
 
 from hoist.core.errors import HoistError
 from hoist.core.files import write_text
-from hoist.core.inputs import SWEEP_VALUE_INFO
 from hoist.core.results import sidecar_path
+from hoist.studies.sweep.file import SWEEP_VALUE_INFO
 from hoist.studies.sweep.identity import HEADER_PREFIX, changes, identity_hash
 
 #: columns after ``case`` and the swept keys, in order

@@ -1,7 +1,7 @@
 """The sampling design of a scenario's ``[uncertainty]``: unit points, values, scenarios.
 
 Every method first draws points of the unit hypercube, one dimension per independent
-draw (:attr:`~hoist.core.description.Uncertainty.names`), and maps each dimension
+draw (:attr:`~hoist.core.scenario.Uncertainty.names`), and maps each dimension
 through its input's inverse CDF (:mod:`hoist.core.distributions`). The points depend on
 the method, the sample count and the seed only, so a design is the same on every
 machine and worker count, which is what lets ``--resume`` match finished samples.
@@ -13,9 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hoist.core.description import Uncertainty, uncertain_key, uncertain_keys
 from hoist.core.errors import HoistError, ScenarioError
-from hoist.core.scenario import Scenario
+from hoist.core.scenario import Scenario, Uncertainty, uncertain_key
 
 
 def unit_points(method: str, samples: int, dimensions: int, seed: int) -> np.ndarray:
@@ -24,7 +23,7 @@ def unit_points(method: str, samples: int, dimensions: int, seed: int) -> np.nda
     Parameters
     ----------
     method : {"sobol", "lhs", "random", "saltelli"}
-        See :data:`hoist.core.description.SAMPLING_METHODS`.
+        See :data:`hoist.core.scenario.SAMPLING_METHODS`.
     samples : int
         Base sample count; ``"saltelli"`` gives ``samples * (dimensions + 2)`` runs
         (first-order and total indices, no second order).
@@ -153,4 +152,4 @@ def make_design(scenario: Scenario, settings: Uncertainty | None = None) -> Desi
     return Design(nominal, settings, unit, values, tuple(truncated))
 
 
-__all__ = ["Design", "applied", "make_design", "uncertain_keys", "unit_points"]
+__all__ = ["Design", "applied", "make_design", "unit_points"]

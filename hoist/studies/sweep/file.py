@@ -1,16 +1,8 @@
-"""The input files beside scenarios, declared in the scenario's machinery.
+"""The sweep spec's keys: each declared once, read by :func:`~hoist.core.schema.read_toml`
+and documented by the generated page ``docs/sweep.md``; what needs the base scenario is
+checked by :func:`hoist.studies.sweep.spec.load_sweep`.
 
-Suite files (:class:`SuiteFile`, ``[[case]]`` tables) and sweep specs (:class:`SweepFile`
-with ``[latin_hypercube]`` and ``[heat_map]``) are :class:`~hoist.core.schema.Section`
-trees like :class:`~hoist.core.description.Scenario`: each key declared once with
-:func:`~hoist.core.schema.setting`, read by :func:`~hoist.core.schema.read_toml` with its
-one error handling, and documented by a generated reference page. :data:`INPUT_FILES`
-lists every kind of input file with its page; a new kind (a mapping file, an
-``[uncertainty]`` section) is one more declared tree and one more entry.
-
-What needs more than one file (a suite case's scenario, the scenario keys a sweep
-names) is checked by the readers: :func:`hoist.validate.suite.load_suite` and
-:func:`hoist.studies.sweep.load_sweep`.
+Also the TOML texts of swept values, as ``sweep.csv`` and the messages show them.
 """
 
 from __future__ import annotations
@@ -18,87 +10,14 @@ from __future__ import annotations
 import dataclasses
 import json
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from hoist.core.channels import CHANNEL_INFO, Channel
-from hoist.core.description import Scenario
 from hoist.core.errors import ScenarioError
-from hoist.core.files import safe_name
-from hoist.core.mapping import REFERENCE_INTRO as MAPPING_INTRO
-from hoist.core.mapping import Mapping
 from hoist.core.models import MODEL_INFO
 from hoist.core.schema import Section, bind, setting
-
-# --- suite files -------------------------------------------------------------------------
-
-EXPECTATIONS = {
-    "pass": "every gate holds and the models converge",
-    "fail": "a negative control: the check must catch the error the case puts in",
-}
-
-
-def _case_name(key: str, name: str) -> None:
-    safe_name(name, key)  # it names the case's folder and files
-
-
-@dataclass(frozen=True)
-class Case(Section):
-    """One validation case of a suite: a scenario checked as ``hoist validate`` would."""
-
-    name: str = setting("string", "Case name; names its report folder", check=_case_name)
-    scenario: str = setting(
-        "string", "Scenario file (relative to the suite file) or preset name", nonempty="a path"
-    )
-    expect: str = setting("string", "The verdict the case must give", "pass", choices=EXPECTATIONS)
-    convergence: bool | None = setting(
-        "boolean",
-        "Run the convergence study",
-        None,
-        optional=True,
-        placeholder="left out: as the scenario's [validate] convergence says",
-    )
-    perturb: tuple[str, ...] = setting(
-        "strings",
-        "One-model changes, each MODEL:KEY=VALUE as in hoist validate --perturb, e.g. "
-        "'lumped:rope.axial_stiffness=[5.4e8, 5.4e8]'",
-        (),
-    )
-    reference: Path | None = setting(
-        "path",
-        "A foreign result compared as a third side, as hoist validate --reference: a "
-        "mapping file (docs/mapping.md) or a result of hoist import, relative to the suite "
-        "file",
-        None,
-        optional=True,
-        placeholder="left out: the two models only",
-    )
-    index: int = 0  # position among the [[case]] tables, for messages
-
-
-@dataclass(frozen=True, kw_only=True)
-class SuiteFile(Section):
-    """A named list of validation cases, run one after the other by ``hoist suite``.
-
-    Tolerances stay in the scenario files; the suite only says what to run.
-    """
-
-    description: str = setting("string", "One line about the suite", "")
-    cases: tuple[Case, ...] = setting(
-        "tables", "The cases, in the order they run", toml="case", table=Case, required=True
-    )
-
-    def _check(self) -> None:
-        if not self.cases:
-            raise ScenarioError("case", "lists no [[case]]")
-        names = [c.name for c in self.cases]
-        if len(set(names)) != len(names):
-            raise ScenarioError("case", "case names must be unique (they name folders)")
-
-
-# --- sweep specs -------------------------------------------------------------------------
 
 #: the numeric result columns of ``sweep.csv`` (what a heat map can show), with the
 #: units of the channels they come from
@@ -327,93 +246,6 @@ class SweepFile(Section):
         return x, y
 
 
-# --- the reference pages -----------------------------------------------------------------
-
-#: the command that rewrites the reference pages from the declarations
-REFERENCE_COMMAND = "python scripts/reference_pages.py"
-
-_GENERATED = f"""
-This page is generated from the declarations in `hoist/core/` by `{REFERENCE_COMMAND}`:
-do not edit it by hand (a test fails when it is out of date). Units are SI. Keys not
-listed are refused (with a did-you-mean hint), missing required keys are named, and
-impossible values are rejected before any run with a one-line message naming the file,
-the key and the reason.
-"""
-
-
-@dataclass(frozen=True)
-class InputFile:
-    """One kind of input file.
-
-    Attributes
-    ----------
-    name : str
-        What the file is, in messages ("scenario", "suite", "sweep").
-    root : type
-        The :class:`~hoist.core.schema.Section` of the whole file.
-    title : str
-        Title of its reference page.
-    page : str
-        The reference page, relative to the repository root.
-    intro : str
-        What the page says before the tables.
-    """
-
-    name: str
-    root: type
-    title: str
-    page: str
-    intro: str
-
-
-#: every kind of input file, with its reference page
-INPUT_FILES: dict[str, InputFile] = {
-    f.name: f
-    for f in (
-        InputFile(
-            "scenario",
-            Scenario,
-            "Scenario file reference",
-            "docs/scenario.md",
-            "Every key of a scenario file." + _GENERATED + "`hoist scenario SCENARIO` "
-            "prints a scenario with every key resolved to its value or default. Where a key "
-            'has a placeholder value (0, `""`, or leaving the key out), the meaning column '
-            "says what it means.",
-        ),
-        InputFile(
-            "suite",
-            SuiteFile,
-            "Suite file reference",
-            "docs/suite.md",
-            "Every key of a suite file (`hoist suite --file SUITE`; the shipped tiers are "
-            "`validate/suites/ci.toml` and `full.toml`)." + _GENERATED,
-        ),
-        InputFile(
-            "sweep",
-            SweepFile,
-            "Sweep spec reference",
-            "docs/sweep.md",
-            "Every key of a sweep spec (`hoist sweep SPEC --out DIR`)." + _GENERATED,
-        ),
-        InputFile(
-            "mapping",
-            Mapping,
-            "Reference mapping file",
-            "docs/mapping.md",
-            MAPPING_INTRO.replace("\n\n", _GENERATED + "\n", 1),
-        ),
-    )
-}
-
-
-def reference_markdown(name: str = "scenario") -> str:
-    """The reference page of the input file ``name`` (see :data:`INPUT_FILES`)."""
-    from hoist.core.schema import reference_markdown as page
-
-    entry = INPUT_FILES[name]
-    return page(entry.root, entry.title, entry.intro)
-
-
 def heat_map_or_default(spec: SweepFile) -> HeatMap | None:
     """The heat map of ``spec`` with its axes resolved, or None when there is none."""
     axes = spec.heat_map_axes
@@ -422,5 +254,4 @@ def heat_map_or_default(spec: SweepFile) -> HeatMap | None:
     return dataclasses.replace(spec.heat_map or HeatMap(), x=axes[0], y=axes[1])
 
 
-bind(SuiteFile)
 bind(SweepFile)

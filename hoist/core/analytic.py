@@ -1,4 +1,5 @@
-"""Closed-form checks of the continuum model (physics notes, "Independent checks")."""
+"""Closed-form frequencies and offsets of the continuum rope (physics notes, "Independent
+checks"): what the passages of a scenario follow, and what both models are tested against."""
 
 from __future__ import annotations
 

@@ -305,7 +305,7 @@ def load_mapping(path: str | Path) -> Mapping:
     return dataclasses.replace(mapping, source=path, given=data)
 
 
-#: what docs/mapping.md says before the tables (see hoist.core.inputs.INPUT_FILES)
+#: what docs/mapping.md says before the tables (see hoist.cli.reference.INPUT_FILES)
 REFERENCE_INTRO = (
     "Every key of a reference mapping file, which makes a result of another code (Adams, "
     "MATLAB, a table from an in-house code or a rig) a side of the comparison: `hoist "

@@ -1,9 +1,7 @@
 """Scenario files: TOML in (files and the shipped presets).
 
-TOML out is :meth:`~hoist.core.description.Scenario.to_toml`; both directions follow
-the declarations of :mod:`hoist.core.description` through :mod:`hoist.core.schema`, and
-the reference page is generated beside those of the other input files
-(:data:`hoist.core.inputs.INPUT_FILES`).
+TOML out is :meth:`~hoist.core.scenario.Scenario.to_toml`; both directions follow the
+declarations of :mod:`hoist.core.scenario` through :mod:`hoist.core.schema`.
 """
 
 from __future__ import annotations
@@ -16,8 +14,9 @@ from pathlib import Path
 from typing import Any
 
 from hoist.core import schema
-from hoist.core.description import Scenario, Uncertainty
 from hoist.core.errors import ScenarioError
+from hoist.core.scenario.root import Scenario
+from hoist.core.scenario.uncertainty import Uncertainty
 from hoist.core.schema import Section, setting
 
 
@@ -37,7 +36,7 @@ def scenario_from_dict(data: dict[str, Any], base: Path = Path(".")) -> Scenario
 def resolved(scenario: Scenario, data: dict[str, Any]) -> Scenario:
     """``scenario`` read from ``data`` with what follows from the keys the file set: a
     file that picks a backend runs at that backend's own dx and step, unless it sets
-    them in ``[lumped]`` (see :meth:`~hoist.core.description.LumpedSettings.for_backend`)."""
+    them in ``[lumped]`` (see :meth:`~hoist.core.scenario.LumpedSettings.for_backend`)."""
     lumped = dataclasses.replace(scenario.lumped, given=frozenset(data.get("lumped", {})))
     return scenario.replace(None, lumped=lumped.for_backend(lumped.backend))
 
