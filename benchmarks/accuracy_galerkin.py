@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from hoist.core.analytic import rope_frequencies
 from hoist.core.scenario import load_scenario
 from hoist.galerkin import natural_frequencies, simulate
-from hoist.core.analytic import rope_frequencies
 from hoist.validate.metrics import rel_l2
 
 

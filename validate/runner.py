@@ -117,7 +117,7 @@ def check_settings(scenario: Scenario) -> None:
     ScenarioError
         Naming the ``validate.*`` key: t_start not at least two output intervals before
         the end of the run, lowpass_hz not below the Nyquist frequency 0.5 / output.dt,
-        a convergence (or compared, lumped_*) segment length that does not divide
+        a convergence (or compared, validate.lumped.*) segment length that does not divide
         motion.initial_length, or such a time step that does not divide output.dt.
     """
     v, dt, t_end = scenario.validate, scenario.output.dt, scenario.t_end
@@ -137,11 +137,13 @@ def check_settings(scenario: Scenario) -> None:
     # the compared lumped settings too: the lumped model refuses them only after the
     # Galerkin run, and under the lumped.* key even when [validate] set them; a
     # convergence segment length that does not tile is skipped by the study with a note
-    dx_key, dx = "validate.lumped_segment_length", v.lumped_segment_length
-    if not dx:
-        dx_key, dx = "lumped.segment_length", scenario.lumped.segment_length
-    h_key = "validate.lumped_time_step" if v.lumped_time_step else ""
-    steps = [(h_key, v.lumped_time_step)] if h_key else []
+    compared = v.lumped.changes()
+    dx_key, dx = "lumped.segment_length", scenario.lumped.segment_length
+    if "segment_length" in compared:
+        dx_key, dx = "validate.lumped.segment_length", compared["segment_length"]
+    steps = (
+        [("validate.lumped.time_step", compared["time_step"])] if "time_step" in compared else []
+    )
     steps += [("validate.convergence_time_steps", h) for h in v.convergence_time_steps]
     if not segment_tiles(scenario, dx):
         raise ScenarioError(
@@ -179,11 +181,10 @@ def compared_scenario(
 
     The Galerkin model is compared converged
     (:data:`~hoist.core.overrides.CONVERGED_GALERKIN`: enriched basis, n = 10, material
-    damping) unless ``[validate]`` galerkin_modes, galerkin_basis or
-    galerkin_damping_model say otherwise, whatever ``[galerkin]`` holds (the paper's own
-    settings, kept for reproducing its figures, are run beside it as
+    damping) unless ``[validate.galerkin]`` says otherwise, whatever ``[galerkin]`` holds
+    (the paper's own settings, kept for reproducing its figures, are run beside it as
     :data:`PAPER_FORMULATION`). The lumped model keeps ``[lumped]`` unless
-    lumped_segment_length or lumped_time_step are set. ``modes`` and ``backend`` (from
+    ``[validate.lumped]`` says otherwise. ``modes`` and ``backend`` (from
     the command line) replace those in turn. The ``[validate]`` values are checked against
     the rest of the scenario (see :func:`check_settings`), so that a bad one is refused
     before any model runs.

@@ -22,26 +22,24 @@ def compared_settings(
 ) -> Scenario:
     """``scenario`` with the model settings the validation compares.
 
-    The Galerkin model converged (:data:`CONVERGED_GALERKIN`) unless ``[validate]``
-    galerkin_modes, galerkin_basis or galerkin_damping_model say otherwise; the lumped
-    model as ``[lumped]`` unless lumped_segment_length or lumped_time_step are set.
-    ``modes`` and ``backend`` (from the command line) replace those in turn. Not checked
-    against the rest of ``[validate]`` (:func:`hoist.validate.runner.compared_scenario`
-    does that); the studies, which compare nothing, run these settings by default too.
+    The Galerkin model converged (:data:`CONVERGED_GALERKIN`, at ``[galerkin]``'s step)
+    unless ``[validate.galerkin]`` says otherwise; the lumped model as ``[lumped]`` unless
+    ``[validate.lumped]`` says otherwise (its ``backend`` at that backend's own
+    defaults). ``modes`` and ``backend`` (from the command line) replace those in turn.
+    Not checked against the rest of ``[validate]``
+    (:func:`hoist.validate.runner.compared_scenario` does that); the studies, which
+    compare nothing, run these settings by default too.
     """
-    v = scenario.validate
-    g = {
+    galerkin = {**CONVERGED_GALERKIN, **scenario.validate.galerkin.changes()}
+    if modes is not None:
         # --modes 0 is refused by the declared bound of galerkin.modes, not read as unset
-        "modes": modes if modes is not None else v.galerkin_modes or CONVERGED_GALERKIN["modes"],
-        "basis": v.galerkin_basis or CONVERGED_GALERKIN["basis"],
-        "damping_model": v.galerkin_damping_model or CONVERGED_GALERKIN["damping_model"],
-    }
+        galerkin["modes"] = modes
+    lumped = scenario.validate.lumped.changes()
+    backend = backend or lumped.pop("backend", None)
     base = scenario.lumped.for_backend(backend) if backend else scenario.lumped
-    lump = {
-        "segment_length": v.lumped_segment_length or base.segment_length,
-        "time_step": v.lumped_time_step or base.time_step,
-    }
-    return scenario.replace("galerkin", **g).replace(lumped=base).replace("lumped", **lump)
+    # the compared dx and step count as set, so that no later backend switch moves them
+    lumped = {"segment_length": base.segment_length, "time_step": base.time_step, **lumped}
+    return scenario.replace("galerkin", **galerkin).replace(lumped=base).replace("lumped", **lumped)
 
 
 def perturbed(scenario: Scenario, assignments: list[str]) -> dict[str, Scenario]:

@@ -27,6 +27,7 @@ import dataclasses
 import difflib
 import numbers
 import re
+import sys
 import tomllib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -164,6 +165,56 @@ def setting(kind: str, meaning: str, default: Any = dataclasses.MISSING, **spec)
     return dataclasses.field(default=default, metadata=metadata)
 
 
+def changes_table(cls, name: str, doc: str, left_out: str) -> type:
+    """A :class:`Section` class with the keys of ``cls``, each optional: a table of changes
+    to a ``cls`` table (``[validate.galerkin]`` changes ``[galerkin]`` for the comparison).
+
+    Each key keeps its declaration (type, unit, bounds, choices, meaning) and defaults to
+    ``None``, described by ``left_out``; its sub-tables are not repeated. The built table's
+    :meth:`changes` are the keys given, for ``Scenario.replace``; checks across several
+    keys of ``cls`` run when the changes are applied.
+
+    Parameters
+    ----------
+    cls : type
+        The :class:`Section` whose keys the table changes.
+    name : str
+        The new class's name.
+    doc : str
+        Its docstring.
+    left_out : str
+        What a key left out means, for the reference page.
+    """
+    fields = [
+        (
+            f.name,
+            Any,
+            dataclasses.field(
+                default=None,
+                metadata={
+                    "setting": dataclasses.replace(
+                        s, required=False, optional=True, placeholder=left_out
+                    )
+                },
+            ),
+        )
+        for f, s in declared(cls)
+        if s.kind not in ("table", "tables")
+    ]
+
+    def changes(self) -> dict[str, Any]:
+        """The keys given, name -> value."""
+        given = ((f.name, getattr(self, f.name)) for f, _ in declared(type(self)))
+        return {name: value for name, value in given if value is not None}
+
+    made = dataclasses.make_dataclass(
+        name, fields, bases=(Section,), frozen=True, namespace={"changes": changes}
+    )
+    made.__doc__ = doc
+    made.__module__ = cls.__module__
+    return made
+
+
 def declared(cls) -> list[tuple[dataclasses.Field, Setting]]:
     """The declared fields of a :class:`Section` class, in declaration order."""
     return [(f, f.metadata["setting"]) for f in dataclasses.fields(cls) if "setting" in f.metadata]
@@ -183,6 +234,9 @@ class Section:
     """
 
     _key: ClassVar[str] = ""
+    #: old TOML keys of this table, each to the dotted key (relative to the table) that
+    #: replaced it; still read, named once on standard error (see :func:`read_section`)
+    _renamed: ClassVar[dict[str, str]] = {}
 
     def __post_init__(self):
         kind = getattr(self, "kind", None)
@@ -409,6 +463,7 @@ def read_section(cls, data: Any, key: str, base: Path, index: int | None = None)
     def sub(name: str) -> str:
         return f"{key}.{name}" if key else name
 
+    data = _upgraded(cls, data, sub)
     known = [toml_key(f, s) for f, s in fields if s.applies(kind)]
     refuse_unknown(data, known, sub)
     values: dict[str, Any] = {} if index is None else {"index": index}
@@ -422,6 +477,40 @@ def read_section(cls, data: Any, key: str, base: Path, index: int | None = None)
             continue
         values[f.name] = _read_value(s, data[name], sub(name), base)
     return cls(**values)
+
+
+#: the old keys already named in this process
+_NOTED: set[str] = set()
+
+
+def _upgraded(cls, data: dict, sub: Callable[[str], str]) -> dict:
+    """``data`` with the old keys of ``cls._renamed`` moved to the keys that replaced them.
+
+    An old key's placeholder (0 or ""), which meant "left out", is dropped. Each old key
+    is named once per process on standard error; one given in both spellings is refused.
+    """
+    old = [name for name in cls._renamed if name in data]
+    if not old:
+        return data
+    data = dict(data)
+    for name in old:
+        table, _, key = cls._renamed[name].rpartition(".")
+        value = data.pop(name)
+        target = data.setdefault(table, {})
+        if not isinstance(target, dict):
+            continue  # the reader refuses the table itself
+        if key in target:
+            raise ScenarioError(sub(name), f"also given as {sub(table)}.{key}: keep that one")
+        if sub(name) not in _NOTED:
+            _NOTED.add(sub(name))
+            print(
+                f"hoist: note: {sub(name)} is the old spelling of {sub(table)}.{key}, still "
+                f"read; write it as [{sub(table)}] {key}",
+                file=sys.stderr,
+            )
+        if not (value == 0 or value == "") or isinstance(value, bool):
+            data[table] = {**target, key: value}
+    return data
 
 
 def _variant(cls, fields, data: dict, key: str) -> str | None:

@@ -471,7 +471,7 @@ TEXT_EDITS = [
     # a TOML string is a wrong type
     (r"mass = 66500\.0", 'mass = "66500.0"', "conveyance.mass", "must be a number"),
     # the number of trial functions must be an integer
-    (r"\nmodes = 10\n", "\nmodes = 10.0\n", "galerkin.modes", "integer"),
+    (r"\[galerkin\]\nmodes = 10\n", "[galerkin]\nmodes = 10.0\n", "galerkin.modes", "integer"),
     # one EA per rope
     (r"\[4\.894e8, 4\.894e8\]", "[4.894e8]", "rope.axial_stiffness", "two values"),
     (r'basis = "paper"', 'basis = "foo"', "galerkin.basis", "one of paper, enriched.*'foo'"),

@@ -87,7 +87,7 @@ def test_reference_page_lists_every_table_and_key():
             assert re.search(rf"^## \[\[?{re.escape(plain)}\]\]?$", page, re.M), plain
         for f, s in schema.declared(cls):
             assert f"| `{schema.toml_key(f, s)}`" in page or f"`[{plain}." in page, (plain, f.name)
-    assert "0: keep the [lumped] value" in page  # placeholders are explained
+    assert "left out: [lumped]'s" in page  # placeholders are explained
 
 
 def test_written_scenario_has_every_declared_key():

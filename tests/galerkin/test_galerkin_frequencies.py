@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
+from hoist.core.analytic import differential_frequencies, rope_frequencies
 from hoist.core.scenario import load_scenario
 from hoist.galerkin import natural_frequencies
-from hoist.core.analytic import differential_frequencies, rope_frequencies
 
 EA = 4.894e8
 RHO = 12.6

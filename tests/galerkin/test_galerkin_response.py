@@ -5,10 +5,10 @@ import dataclasses
 import numpy as np
 import pytest
 
+from hoist.core.analytic import quasi_static_end_offset
 from hoist.core.errors import ScenarioError
 from hoist.core.scenario import Excitation, load_scenario
 from hoist.galerkin import simulate
-from hoist.core.analytic import quasi_static_end_offset
 
 NONE = Excitation("none")
 

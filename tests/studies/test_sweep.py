@@ -12,8 +12,8 @@ import pytest
 
 import hoist
 from hoist.cli import main
-from hoist.core.errors import ScenarioError
 from hoist.core.analytic import quasi_static_end_offset
+from hoist.core.errors import ScenarioError
 from hoist.studies.sweep import SweepTable, load_sweep, run_sweep
 from hoist.studies.sweep import run as sweep_run
 from hoist.studies.sweep.heatmap import write_heat_map

@@ -8,9 +8,9 @@ import pytest
 from scipy import integrate
 
 import hoist
+from hoist.core.analytic import quasi_static_end_offset
 from hoist.core.errors import ScenarioError
 from hoist.core.scenario import Excitation, load_scenario, scenario_from_dict
-from hoist.core.analytic import quasi_static_end_offset
 from hoist.studies.uncertainty.design import make_design, unit_points
 from hoist.studies.uncertainty.statistics import (
     band,

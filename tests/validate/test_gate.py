@@ -8,7 +8,7 @@ import pytest
 
 from hoist.core.channels import COMPARED_CHANNELS, METRICS
 from hoist.core.errors import HoistError, ScenarioError
-from hoist.core.scenario import Gate, load_scenario, scenario_from_dict
+from hoist.core.scenario import ComparedGalerkin, Gate, load_scenario, scenario_from_dict
 from hoist.validate.gate import GateResult, check, gate_lines, gates_for, write_metric_table
 from hoist.validate.metrics import SYMMETRIC_METRICS, compare
 
@@ -82,8 +82,7 @@ def test_validate_table_round_trip(scenario):
     """The extended [validate] keys survive to_toml and back; fails if a key is not parsed."""
     s = scenario.replace(
         "validate",
-        galerkin_basis="enriched",
-        galerkin_modes=12,
+        galerkin=ComparedGalerkin(basis="enriched", modes=12),
         convergence_time_steps=(0.005, 0.002),
         convergence_paper_modes=(5, 10),
     )
@@ -95,7 +94,7 @@ def test_validate_table_rejects_bad_values():
     """Bad [validate] values name their key; fails if a typo is silently ignored."""
     data = tomllib.loads(load_scenario("paper-fig6").to_toml())
     for key, value in [
-        ("galerkin_basis", "sines"),
+        ("galerkin", {"basis": "sines"}),
         ("convergence_paper_modes", [5, 0]),
         ("convergence_time_steps", [-1.0]),
         ("lowpas_hz", 3.0),

@@ -9,12 +9,13 @@ import tomli_w
 
 from hoist.cli import suite as suite_command
 from hoist.cli import validate as validate_command
+from hoist.core import schema
 from hoist.core.errors import HoistError, ScenarioError, SimulationError
 from hoist.core.provenance import run_record
 from hoist.core.results import TimeHistory
-from hoist.core.scenario import load_scenario
+from hoist.core.scenario import ComparedLumped, load_scenario
 from hoist.validate.runner import check_settings, compared_scenario, validate_scenario
-from hoist.validate.suite import Case, load_suite, run_case
+from hoist.validate.suite import SuiteCase, load_suite, run_case
 
 
 def run(argv):
@@ -154,7 +155,7 @@ def test_crashed_case_is_an_error_never_as_expected(monkeypatch, tmp_path, expec
         raise SimulationError("lumped model (exudyn): diverged at t = 3 s")
 
     monkeypatch.setattr("hoist.validate.runner.validate_scenario", crash)
-    outcome = run_case(Case("c", "paper-fig6", expect=expect), tmp_path, report=False)
+    outcome = run_case(SuiteCase("c", "paper-fig6", expect=expect), tmp_path, report=False)
     assert outcome.verdict == "error" and not outcome.as_expected
     assert "diverged" in outcome.summary
 
@@ -248,8 +249,8 @@ def test_suite_case_must_be_tables(tmp_path):
         ({"lowpass_hz": 50.0}, "validate.lowpass_hz"),
         ({"convergence_time_steps": [0.003]}, "validate.convergence_time_steps"),
         ({"convergence_time_steps": [0.02]}, "validate.convergence_time_steps"),
-        ({"lumped_segment_length": 0.3}, "validate.lumped_segment_length"),
-        ({"lumped_time_step": 0.003}, "validate.lumped_time_step"),
+        ({"lumped": {"segment_length": 0.3}}, "validate.lumped.segment_length"),
+        ({"lumped": {"time_step": 0.003}}, "validate.lumped.time_step"),
     ],
 )
 def test_validate_values_refused_before_any_run(stored, monkeypatch, changes, key):
@@ -307,21 +308,59 @@ def test_validate_values_that_fit_are_accepted(scenario):
         lowpass_hz=49.0,
         convergence_time_steps=(0.01, 0.005, 0.002),
         convergence_segment_lengths=(1.0, 0.5),
-        lumped_segment_length=0.5,
-        lumped_time_step=0.001,
-    )
+    ).replace("validate", lumped=ComparedLumped(segment_length=0.5, time_step=0.001))
     check_settings(fits)
     assert compared_scenario(fits).lumped.segment_length == 0.5
     assert fits.replace("output", t_end=0.5, dt=0.001).t_end == 0.5
 
 
 def test_compared_by_default_is_the_converged_galerkin(stored):
-    """A scenario without galerkin_* keys in [validate] is compared with the enriched basis,
-    n = 10, material damping, whatever its [galerkin] says (here the paper's settings)."""
+    """A scenario without [validate.galerkin] is compared with the enriched basis, n = 10,
+    material damping, whatever its [galerkin] says (here the paper's settings)."""
     data = load_scenario(stored / "case.toml").to_dict()
     data["galerkin"] = {"modes": 4, "basis": "paper", "damping_model": "paper"}
-    for key in ("galerkin_modes", "galerkin_basis", "galerkin_damping_model"):
-        data["validate"].pop(key, None)
+    data["validate"].pop("galerkin", None)
     (stored / "plain.toml").write_text(tomli_w.dumps(data))
     g = compared_scenario(load_scenario(stored / "plain.toml")).galerkin
     assert (g.basis, g.modes, g.damping_model) == ("enriched", 10, "material")
+
+
+def test_compared_settings_change_only_the_keys_given(stored):
+    """[validate.galerkin] modes = 20 changes the modes and leaves the converged basis and
+    damping; [validate.lumped] time_step changes the step and keeps [lumped]'s dx. Fails if
+    a key left out takes the settings class's own default (the paper's sine basis)."""
+    data = load_scenario(stored / "case.toml").to_dict()
+    data["galerkin"] = {"modes": 4, "basis": "paper", "damping_model": "paper"}
+    data["validate"]["galerkin"] = {"modes": 20}
+    data["validate"]["lumped"] = {"time_step": 0.001}
+    (stored / "some.toml").write_text(tomli_w.dumps(data))
+    compared = compared_scenario(load_scenario(stored / "some.toml"))
+    g, lump = compared.galerkin, compared.lumped
+    assert (g.basis, g.modes, g.damping_model) == ("enriched", 20, "material")
+    assert (lump.segment_length, lump.time_step) == (1.0, 0.001)
+
+
+def test_old_compared_keys_still_read_with_a_note(stored, capsys, monkeypatch):
+    """The old [validate] galerkin_* and lumped_* keys give the same compared scenario as
+    the tables that replaced them, each named once on standard error; an old placeholder
+    (0: keep [lumped]'s) is read as left out, and both spellings at once are refused."""
+    data = load_scenario(stored / "case.toml").to_dict()
+    data["validate"].pop("galerkin", None)
+    data["validate"].pop("lumped", None)
+    renamed = {"galerkin_modes": 20, "lumped_time_step": 0.001, "lumped_segment_length": 0.0}
+    old = {**data, "validate": {**data["validate"], **renamed}}
+    tables = {"galerkin": {"modes": 20}, "lumped": {"time_step": 0.001}}
+    new = {**data, "validate": {**data["validate"], **tables}}
+    (stored / "old.toml").write_text(tomli_w.dumps(old))
+    (stored / "new.toml").write_text(tomli_w.dumps(new))
+    monkeypatch.setattr(schema, "_NOTED", set())
+    capsys.readouterr()
+    from_old = load_scenario(stored / "old.toml")
+    notes = capsys.readouterr().err
+    assert compared_scenario(from_old) == compared_scenario(load_scenario(stored / "new.toml"))
+    for key in ("galerkin_modes", "lumped_time_step", "lumped_segment_length"):
+        assert notes.count(f"validate.{key} is the old spelling of") == 1
+    both = {**new, "validate": {**new["validate"], "galerkin_modes": 12}}
+    (stored / "both.toml").write_text(tomli_w.dumps(both))
+    with pytest.raises(ScenarioError, match=r"validate\.galerkin_modes.*also given"):
+        load_scenario(stored / "both.toml")

@@ -8,12 +8,12 @@ import pytest
 from hoist.validate.convergence import ConvergenceRow, ConvergenceStudy
 from hoist.validate.outputs.junit import junit_text
 from hoist.validate.runner import validate_scenario
-from hoist.validate.suite import Case, CaseOutcome
+from hoist.validate.suite import CaseOutcome, SuiteCase
 
 
 def outcome(v, expect="pass", name="case", wall=12.5):
     """The CaseOutcome run_case gives for the validation ``v`` (None: a crashed run)."""
-    case = Case(name, "case.toml", expect=expect, perturb=tuple(v.perturbations) if v else ())
+    case = SuiteCase(name, "case.toml", expect=expect, perturb=tuple(v.perturbations) if v else ())
     if v is None:
         return CaseOutcome(case, False, wall, "run failed: the lumped run diverged", error=True)
     return CaseOutcome(case, v.passed and not v.partial, wall, "", error=v.partial, validation=v)

@@ -10,7 +10,7 @@ from hoist.core.channels import CHANNELS, METRICS
 from hoist.validate.convergence import ConvergenceRow, ConvergenceStudy
 from hoist.validate.outputs.summary import SCHEMA_VERSION, summary_document, summary_text
 from hoist.validate.runner import validate_scenario
-from hoist.validate.suite import Case, CaseOutcome
+from hoist.validate.suite import CaseOutcome, SuiteCase
 
 
 def strict_load(text):
@@ -33,7 +33,7 @@ def document(*outcomes):
 
 def test_passing_case_has_every_metric_gate_and_setting(validation):
     """Metrics of all channels with the tolerance where gated; gates with actual and verdict."""
-    case = Case("short", "short.toml")
+    case = SuiteCase("short", "short.toml")
     doc = document(CaseOutcome(case, True, 2.5, "", validation=validation))
     assert doc["schema_version"] == SCHEMA_VERSION == 1
     assert (doc["command"], doc["source"], doc["wall_time_s"]) == ("suite", "s.toml", 3.0)
@@ -73,7 +73,7 @@ def test_warnings_are_read_from_the_results_meta(validation):
     lumped = validation.histories["lumped"]
     warned = dataclasses.replace(lumped, meta={**lumped.meta, "warnings": ["dx too coarse"]})
     v = dataclasses.replace(validation, histories={**validation.histories, "lumped": warned})
-    (c,) = document(CaseOutcome(Case("w", "w.toml"), True, 1.0, "", validation=v))["cases"]
+    (c,) = document(CaseOutcome(SuiteCase("w", "w.toml"), True, 1.0, "", validation=v))["cases"]
     assert c["warnings"] == [{"model": "lumped", "warning": "dx too coarse"}]
 
 
@@ -89,7 +89,7 @@ def test_convergence_summary_and_a_nan_metric(validation):
     metrics["u1"] = dataclasses.replace(u1, values={**u1.values, "peak_diff": math.nan})
     comparison = dataclasses.replace(validation.comparison, metrics=metrics)
     v = dataclasses.replace(validation, convergence=study, comparison=comparison)
-    (c,) = document(CaseOutcome(Case("c", "c.toml"), False, 1.0, "", validation=v))["cases"]
+    (c,) = document(CaseOutcome(SuiteCase("c", "c.toml"), False, 1.0, "", validation=v))["cases"]
     assert c["metrics"]["u1"]["peak_diff"]["value"] is None
     conv = c["convergence"]
     assert not conv["converges"] and conv["slack"] == 0.005
@@ -99,7 +99,9 @@ def test_convergence_summary_and_a_nan_metric(validation):
 
 def test_crashed_and_negative_control_cases():
     """A crash has the error and no measured fields; the document is not as expected."""
-    crash = CaseOutcome(Case("x", "x.toml", expect="fail"), False, 4.0, "run failed: NaN", True)
+    crash = CaseOutcome(
+        SuiteCase("x", "x.toml", expect="fail"), False, 4.0, "run failed: NaN", True
+    )
     doc = document(crash)
     (c,) = doc["cases"]
     assert (c["verdict"], c["as_expected"], c["error"]) == ("error", False, "run failed: NaN")
@@ -117,7 +119,7 @@ def test_criteria_entry(validation):
     strict = dataclasses.replace(
         validation, scenario=s.replace(None, criteria=Criteria(min_safety_factor=4.0))
     )
-    doc = document(CaseOutcome(Case("c", "c.toml"), strict.passed, 1.0, "", validation=strict))
+    doc = document(CaseOutcome(SuiteCase("c", "c.toml"), strict.passed, 1.0, "", validation=strict))
     entry = doc["cases"][0]["criteria"]
     assert entry["limits"] == {"min_safety_factor": 4.0} and entry["passed"] is False
     assert doc["cases"][0]["verdict"] == "fail"

@@ -4,14 +4,29 @@ validity limits, and how ``hoist validate`` compares the models (its gates)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 from hoist.core.channels import CHANNEL_CHOICES, METRIC_INFO
 from hoist.core.errors import ScenarioError
 from hoist.core.models import MODEL_INFO
-from hoist.core.scenario.settings import BASES, DAMPING_MODELS
-from hoist.core.schema import Section, setting
+from hoist.core.scenario.settings import GalerkinSettings, LumpedSettings
+from hoist.core.schema import Section, changes_table, setting
 
-_KEEP = "keep the [{0}] value"
+#: the changes ``[validate.galerkin]`` makes to ``[galerkin]`` for the comparison
+ComparedGalerkin = changes_table(
+    GalerkinSettings,
+    "ComparedGalerkin",
+    "The Galerkin model as compared: each key left out is the converged model's (enriched "
+    "basis, n = 10, material damping), or [galerkin]'s time step.",
+    "left out: the converged model's, or [galerkin]'s time step",
+)
+#: the changes ``[validate.lumped]`` makes to ``[lumped]`` for the comparison
+ComparedLumped = changes_table(
+    LumpedSettings,
+    "ComparedLumped",
+    "The lumped model as compared: each key left out is [lumped]'s.",
+    "left out: [lumped]'s",
+)
 
 
 @dataclass(frozen=True)
@@ -213,13 +228,24 @@ class Gate(Section):
 class ValidateSettings(Section):
     """How ``hoist validate`` compares the two models.
 
-    The ``galerkin_*`` and ``lumped_*`` keys set the models as compared. Left out, the
-    Galerkin model is compared converged (enriched basis, n = 10, material damping: what
-    a chain of bushings represents), whatever ``[galerkin]`` says, and the lumped model
-    with its ``[lumped]`` settings. ``[galerkin]`` keeps the paper's own settings for
-    reproducing its figures; the paper's formulation is run beside the compared pair
-    (``paper_model``).
+    ``[validate.galerkin]`` and ``[validate.lumped]`` set the models as compared, with
+    the keys of ``[galerkin]`` and ``[lumped]``. Left out, the Galerkin model is compared
+    converged (enriched basis, n = 10, material damping: what a chain of bushings
+    represents), whatever ``[galerkin]`` says, and the lumped model with its ``[lumped]``
+    settings. ``[galerkin]`` keeps the paper's own settings for reproducing its figures;
+    the paper's formulation is run beside the compared pair (``paper_model``). The old
+    keys ``galerkin_modes``, ``galerkin_basis``, ``galerkin_damping_model``,
+    ``lumped_segment_length`` and ``lumped_time_step`` are still read, with a note.
     """
+
+    _renamed: ClassVar[dict[str, str]] = {
+        f"{model}_{key}": f"{model}.{key}"
+        for model, keys in (
+            ("galerkin", ("modes", "basis", "damping_model")),
+            ("lumped", ("segment_length", "time_step")),
+        )
+        for key in keys
+    }
 
     reference: str = setting(
         "string",
@@ -245,42 +271,11 @@ class ValidateSettings(Section):
         unit="s",
         bound="positive",
     )
-    galerkin_modes: int = setting(
-        "integer",
-        "Galerkin trial functions per rope as compared",
-        0,
-        bound="non-negative",
-        placeholder="0: 10, where the enriched basis is converged (to 1e-5 at 5)",
+    galerkin: ComparedGalerkin = setting(
+        "table", "The Galerkin model as compared: changes to [galerkin]", table=ComparedGalerkin
     )
-    galerkin_basis: str = setting(
-        "string",
-        "Galerkin basis as compared",
-        "",
-        choices={"": "", **dict.fromkeys(BASES, "")},
-        placeholder='"": "enriched", the converged basis',
-    )
-    galerkin_damping_model: str = setting(
-        "string",
-        "Galerkin damping model as compared",
-        "",
-        choices={"": "", **dict.fromkeys(DAMPING_MODELS, "")},
-        placeholder='"": "material", the strain-rate damping a chain of bushings has',
-    )
-    lumped_segment_length: float = setting(
-        "number",
-        "Lumped segment length as compared",
-        0.0,
-        unit="m",
-        bound="non-negative",
-        placeholder="0: " + _KEEP.format("lumped"),
-    )
-    lumped_time_step: float = setting(
-        "number",
-        "Lumped time step as compared",
-        0.0,
-        unit="s",
-        bound="non-negative",
-        placeholder="0: " + _KEEP.format("lumped"),
+    lumped: ComparedLumped = setting(
+        "table", "The lumped model as compared: changes to [lumped]", table=ComparedLumped
     )
     paper_model: bool = setting(
         "boolean",
