@@ -165,7 +165,7 @@ def setting(kind: str, meaning: str, default: Any = dataclasses.MISSING, **spec)
     return dataclasses.field(default=default, metadata=metadata)
 
 
-def changes_table(cls, name: str, doc: str, left_out: str) -> type:
+def changes_table(cls, name: str, doc: str, left_out: str, module: str) -> type:
     """A :class:`Section` class with the keys of ``cls``, each optional: a table of changes
     to a ``cls`` table (``[validate.galerkin]`` changes ``[galerkin]`` for the comparison).
 
@@ -184,6 +184,9 @@ def changes_table(cls, name: str, doc: str, left_out: str) -> type:
         Its docstring.
     left_out : str
         What a key left out means, for the reference page.
+    module : str
+        The module that holds the new class under ``name`` (for pickling, as worker
+        processes do).
     """
     fields = [
         (
@@ -211,7 +214,7 @@ def changes_table(cls, name: str, doc: str, left_out: str) -> type:
         name, fields, bases=(Section,), frozen=True, namespace={"changes": changes}
     )
     made.__doc__ = doc
-    made.__module__ = cls.__module__
+    made.__module__ = module
     return made
 
 

@@ -219,3 +219,13 @@ def test_a_bad_declaration_fails_at_import():
         setting("nubmer", "x")
     with pytest.raises(TypeError, match="unknown bound"):
         setting("number", "x", bound="postive")
+
+
+def test_scenario_pickles_for_worker_processes():
+    """A scenario crosses to worker processes (convergence levels, sweeps) by pickle,
+    generated tables such as [validate.galerkin] included. Fails if a generated class
+    cannot be found again by its module and name."""
+    import pickle
+
+    scenario = load_scenario("paper-fig6")
+    assert pickle.loads(pickle.dumps(scenario)) == scenario

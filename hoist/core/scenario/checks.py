@@ -19,6 +19,7 @@ ComparedGalerkin = changes_table(
     "The Galerkin model as compared: each key left out is the converged model's (enriched "
     "basis, n = 10, material damping), or [galerkin]'s time step.",
     "left out: the converged model's, or [galerkin]'s time step",
+    __name__,
 )
 #: the changes ``[validate.lumped]`` makes to ``[lumped]`` for the comparison
 ComparedLumped = changes_table(
@@ -26,6 +27,7 @@ ComparedLumped = changes_table(
     "ComparedLumped",
     "The lumped model as compared: each key left out is [lumped]'s.",
     "left out: [lumped]'s",
+    __name__,
 )
 
 
