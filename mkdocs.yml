@@ -38,6 +38,8 @@ plugins:
         python:
           paths: [.]
           options:
+            # hoist.galerkin, hoist.lumped and hoist.validate live in top-level folders
+            extensions: [scripts/griffe_package_dirs.py]
             docstring_style: numpy
             show_source: false
             show_root_heading: true

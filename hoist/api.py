@@ -10,11 +10,15 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from hoist.core.errors import ScenarioError
 from hoist.core.models import MODEL_INFO, MODELS
 from hoist.core.results import Progress, TimeHistory
 from hoist.core.scenario import Scenario, load_scenario
+
+if TYPE_CHECKING:
+    from hoist.validate.validation import Validation
 
 
 def _scenario(scenario: Scenario | str | Path) -> Scenario:
@@ -84,7 +88,7 @@ def cross_validate(
     allow_different: tuple[str, ...] = (),
     reference: TimeHistory | str | Path | None = None,
     models: tuple[str, ...] | None = None,
-):
+) -> Validation:
     """Run both models on a scenario, compare them and check the agreement gates.
 
     Parameters
@@ -107,7 +111,7 @@ def cross_validate(
         Stored results to compare instead of running, by model name; each must record
         the run that made it (``meta["run_scenario"]``, as every model run does) and
         that run must agree with this comparison (see
-        :func:`hoist.validate.runner.check_stored`).
+        :func:`hoist.validate.stored.check_stored`).
     allow_different : tuple of str
         Scenario keys (or sections) on which a stored result's run may differ, as
         ``hoist validate --allow-different``.
@@ -121,13 +125,14 @@ def cross_validate(
 
     Returns
     -------
-    hoist.validate.runner.Validation
+    hoist.validate.validation.Validation
         ``histories`` (both results), ``comparison`` (``comparison.value(channel,
         metric)``, aligned signals), ``gates`` (verdicts with actual values and
         tolerances), ``convergence`` and ``passed``.
     """
     from hoist.reference import as_reference
-    from hoist.validate.runner import compared_scenario, validate_scenario
+    from hoist.validate.runner import validate_scenario
+    from hoist.validate.settings import compared_scenario
 
     original = _scenario(scenario)
     compared = compared_scenario(original, modes=modes, backend=backend)

@@ -32,7 +32,7 @@ from hoist.core.scenario import load_scenario
 from hoist.core.schema import read_toml
 
 if TYPE_CHECKING:
-    from hoist.validate.runner import Validation
+    from hoist.validate.validation import Validation
 
 TIERS = ("ci", "full")
 
@@ -74,7 +74,7 @@ def load_suite(path: Path) -> Suite:
         if local.is_file():
             case = dataclasses.replace(case, scenario=str(local))
         cases.append(case)
-    from hoist.validate.runner import compared_scenario
+    from hoist.validate.settings import compared_scenario
 
     # fail on a bad scenario, [validate] value, perturbation or mapping before the runs
     for case in cases:
@@ -153,7 +153,8 @@ def write_summary(outcomes: list[CaseOutcome], path: Path) -> Path:
 def run_case(case: Case, out: Path, report: bool = True) -> CaseOutcome:
     """Validate one case, writing results and (with ``report``) the PDF into ``out/name``."""
     from hoist.validate.outputs.exports import keep_interrupted, write_results
-    from hoist.validate.runner import compared_scenario, validate_scenario
+    from hoist.validate.runner import validate_scenario
+    from hoist.validate.settings import compared_scenario
 
     start = time.perf_counter()
     original = load_scenario(case.scenario)

@@ -48,7 +48,9 @@ def validate_command(args) -> int:
     """Handler of ``hoist validate``."""
     from hoist.validate.outputs.ci import CIFiles, validation_outcome
     from hoist.validate.outputs.exports import keep_interrupted, write_results
-    from hoist.validate.runner import compared_scenario, terminal_lines, validate_scenario
+    from hoist.validate.outputs.terminal import terminal_lines
+    from hoist.validate.runner import validate_scenario
+    from hoist.validate.settings import compared_scenario
     from hoist.validate.suite import Case
 
     if args.no_report and args.report is not None:

@@ -12,7 +12,8 @@ from hoist.core.provenance import IMPORTED, RECORD, run_record
 from hoist.core.results import TimeHistory
 from hoist.core.scenario import Gate, load_scenario
 from hoist.validate.metrics import rigid_body_part
-from hoist.validate.runner import terminal_lines, validate_scenario
+from hoist.validate.outputs.terminal import terminal_lines
+from hoist.validate.runner import validate_scenario
 
 
 @pytest.fixture

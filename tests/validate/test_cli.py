@@ -196,7 +196,8 @@ def test_real_models_short_run_and_wrong_stiffness(tmp_path, capsys):
     Fails if either solver changed its physics or the gates stopped catching a wrong EA.
     """
     from hoist.core.scenario import load_scenario
-    from hoist.validate.runner import compared_scenario, validate_scenario
+    from hoist.validate.runner import validate_scenario
+    from hoist.validate.settings import compared_scenario
 
     base = load_scenario(str(suite_path("ci").parent / "ci-short-lowering.toml"))
     short = compared_scenario(base.replace("output", t_end=6.0)).replace(

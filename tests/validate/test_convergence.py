@@ -178,7 +178,7 @@ def test_levels_on_worker_processes_give_the_serial_study(scenario):
     pytest.importorskip("exudyn")
     from hoist.core.models import MODEL_INFO
     from hoist.validate.convergence import convergence_study
-    from hoist.validate.runner import compared_scenario
+    from hoist.validate.settings import compared_scenario
 
     short = compared_scenario(scenario.replace("output", t_end=3.0)).replace(
         "validate",

@@ -13,7 +13,8 @@ from hoist.core.errors import HoistError, ScenarioError, SimulationError
 from hoist.core.provenance import run_record
 from hoist.core.results import TimeHistory
 from hoist.core.scenario import load_scenario
-from hoist.validate.runner import check_settings, compared_scenario, validate_scenario
+from hoist.validate.runner import validate_scenario
+from hoist.validate.settings import check_settings, compared_scenario
 from hoist.validate.suite import Case, load_suite, run_case
 
 

@@ -9,7 +9,7 @@ from hoist.validate.convergence import ConvergenceRow, ConvergenceStudy
 from hoist.validate.gate import check
 from hoist.validate.metrics import compare, compare_pair
 from hoist.validate.outputs.exports import write_results
-from hoist.validate.runner import Validation
+from hoist.validate.validation import Validation
 
 
 def pdf_pages(path):

@@ -13,7 +13,7 @@ from hoist.core.scenario import Gate, load_scenario, scenario_from_dict
 from hoist.validate.convergence import Budget
 from hoist.validate.gate import gates_for
 from hoist.validate.metrics import compare, compare_pair
-from hoist.validate.runner import compared_scenario
+from hoist.validate.settings import compared_scenario
 from hoist.validate.vv20 import (
     Vv20Statement,
     assess,

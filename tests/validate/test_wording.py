@@ -8,7 +8,8 @@ import pytest
 import hoist
 from hoist.validate.convergence import Budget, ConvergenceRow, ConvergenceStudy
 from hoist.validate.outputs.report import _lever_inertia
-from hoist.validate.runner import terminal_lines, validate_scenario
+from hoist.validate.outputs.terminal import terminal_lines
+from hoist.validate.runner import validate_scenario
 
 SKIPPED = "lumped-dx: 4 m skipped: whole segments of 4 m do not tile the 1 m rope"
 

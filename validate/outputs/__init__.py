@@ -2,6 +2,8 @@
 
 Modules
 -------
+terminal
+    What ``hoist validate`` prints.
 exports
     CSV/TSV exports of the histories, metrics and convergence table.
 report

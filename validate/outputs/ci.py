@@ -13,8 +13,8 @@ from pathlib import Path
 
 from hoist.core.errors import HoistError
 from hoist.core.files import check_writable_file, write_text
-from hoist.validate.runner import Validation
 from hoist.validate.suite import Case, CaseOutcome
+from hoist.validate.validation import Validation
 
 
 def validation_outcome(

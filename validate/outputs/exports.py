@@ -14,7 +14,7 @@ from hoist.validate.convergence import STUDIED, ConvergenceStudy
 from hoist.validate.gate import write_metric_table
 
 if TYPE_CHECKING:
-    from hoist.validate.runner import Validation
+    from hoist.validate.validation import Validation
 
 
 def write_results(validation: Validation, out_dir: Path, suffix: str = ".csv") -> list[Path]:

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from hoist.core.channels import COMPARED_CHANNEL_INFO, METRIC_INFO, SHEAVE_CHANNEL_INFO
+from hoist.core.description import REFERENCE
 from hoist.core.files import atomic_paths
 from hoist.core.models import MODELS
 from hoist.core.passages import (
@@ -30,7 +31,8 @@ from hoist.core.passages import (
 from hoist.validate.convergence import FAMILIES, SAFETY_ASSUMED, SAFETY_OBSERVED
 from hoist.validate.gate import metric_rows
 from hoist.validate.metrics import COMPUTATIONS, FILTERED_CHANNELS, SYMMETRIC_METRICS
-from hoist.validate.runner import PAPER_MODEL, REFERENCE, Validation
+from hoist.validate.pairs import PAPER_MODEL
+from hoist.validate.validation import Validation
 
 PAGE = (11.69, 8.27)  # A4 landscape, inches
 #: reference: solid black; compared model: dashed, open circles every few points;

@@ -12,12 +12,13 @@ import json
 import math
 from typing import Any
 
+from hoist.core.description import REFERENCE
 from hoist.core.models import MODELS
 from hoist.validate.convergence import ConvergenceStudy
 from hoist.validate.gate import metric_unit
 from hoist.validate.metrics import SYMMETRIC_METRICS
-from hoist.validate.runner import REFERENCE, Validation
 from hoist.validate.suite import CaseOutcome
+from hoist.validate.validation import Validation
 
 #: raised when a field changes meaning or disappears; adding a field keeps it
 SCHEMA_VERSION = 1
