@@ -27,7 +27,7 @@ def compared_settings(
     ``[validate.lumped]`` says otherwise (its ``backend`` at that backend's own
     defaults). ``modes`` and ``backend`` (from the command line) replace those in turn.
     Not checked against the rest of ``[validate]``
-    (:func:`hoist.validate.runner.compared_scenario` does that); the studies, which
+    (:func:`hoist.validate.settings.compared_scenario` does that); the studies, which
     compare nothing, run these settings by default too.
     """
     galerkin = {**CONVERGED_GALERKIN, **scenario.validate.galerkin.changes()}

@@ -27,10 +27,12 @@ from hoist.core.passages import (
     resonance_passages,
     zoom_windows,
 )
+from hoist.core.scenario import REFERENCE
 from hoist.validate.convergence import FAMILIES, SAFETY_ASSUMED, SAFETY_OBSERVED
 from hoist.validate.gate import metric_rows
 from hoist.validate.metrics import COMPUTATIONS, FILTERED_CHANNELS, SYMMETRIC_METRICS
-from hoist.validate.runner import PAPER_MODEL, REFERENCE, Validation
+from hoist.validate.pairs import PAPER_MODEL
+from hoist.validate.validation import Validation
 
 PAGE = (11.69, 8.27)  # A4 landscape, inches
 #: reference: solid black; compared model: dashed, open circles every few points;
