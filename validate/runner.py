@@ -217,7 +217,7 @@ def _run_and_compare(
         if reference is not None:
             ran = {m: results[m] for m in MODELS}
             study.reference_budgets, budget_notes = reference_budgets(
-                study, reference, ran, comparison.t
+                study.budget, reference, ran, comparison.t
             )
             study.notes += budget_notes
     statement = None

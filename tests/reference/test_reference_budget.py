@@ -26,7 +26,7 @@ def test_data_uncertainty_term_is_the_relative_l2_of_its_noise():
     sigma = 0.02 * rms  # the same on both ropes: a relative L2 of 2 %
     data = _history(1.0, {"u1": sigma, "u2": sigma})
     runs = {"galerkin": _history(1.01), "lumped": _history(1.05)}
-    budgets, notes = reference_budgets(_study(), data, runs, T)
+    budgets, notes = reference_budgets(_study().budget, data, runs, T)
     galerkin, lumped = budgets["reference"], budgets["reference-lumped"]
     assert galerkin.distance == pytest.approx(0.01, rel=1e-9)
     assert galerkin.terms == pytest.approx({"modes": 0.002, "data": 0.02}, rel=1e-9)
@@ -37,12 +37,14 @@ def test_data_uncertainty_term_is_the_relative_l2_of_its_noise():
 
 
 def test_no_uncertainty_is_zero_and_said_so():
-    budgets, notes = reference_budgets(_study(), _history(1.0), {"galerkin": _history(1.0)}, T)
+    budgets, notes = reference_budgets(
+        _study().budget, _history(1.0), {"galerkin": _history(1.0)}, T
+    )
     assert budgets["reference"].terms["data"] == 0.0
     assert notes == ["reference budget: the data's uncertainty is taken as 0 (none given)"]
 
 
 def test_reference_without_the_studied_channels_has_no_budget():
     data = TimeHistory(T, {"T1": np.ones_like(T)}, {"model": "reference"})
-    budgets, notes = reference_budgets(_study(), data, {"galerkin": _history(1.0)}, T)
+    budgets, notes = reference_budgets(_study().budget, data, {"galerkin": _history(1.0)}, T)
     assert budgets == {} and "has no u1, u2" in notes[0]

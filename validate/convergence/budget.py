@@ -4,17 +4,13 @@ and each compared run against reference data with the data's uncertainty as a te
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 
+from hoist.core.results import TimeHistory
 from hoist.core.scenario import REFERENCE_PAIR_OF
 from hoist.validate.convergence.families import FAMILIES
 from hoist.validate.convergence.numerics import STUDIED, _distance, relative_noise, uncertainty
-
-if TYPE_CHECKING:
-    from hoist.core.results import TimeHistory
-    from hoist.validate.convergence.results import ConvergenceStudy
 
 
 def percent(value: float) -> str:
@@ -117,7 +113,7 @@ def _budget(reference, estimates, runs, pair: tuple[str, str]) -> Budget:
 
 
 def reference_budgets(
-    study: ConvergenceStudy, data: TimeHistory, compared: dict[str, TimeHistory], grid: np.ndarray
+    budget: Budget | None, data: TimeHistory, compared: dict[str, TimeHistory], grid: np.ndarray
 ) -> tuple[dict[str, Budget], list[str]]:
     """Each compared run against reference data, with the data's uncertainty as a term.
 
@@ -130,8 +126,8 @@ def reference_budgets(
 
     Parameters
     ----------
-    study : ConvergenceStudy
-        The study of the compared runs (its budget's terms are reused).
+    budget : Budget or None
+        The budget of the compared runs' study (its terms are reused; None: no study).
     data : TimeHistory
         The reference; needs u1 and u2.
     compared : dict of str to TimeHistory
@@ -156,7 +152,7 @@ def reference_budgets(
     if not any(sigma.get(ch) for ch in STUDIED):
         notes.append("reference budget: the data's uncertainty is taken as 0 (none given)")
     data_term = relative_noise(sigma, on_data)
-    terms = study.budget.terms if study.budget is not None else {}
+    terms = budget.terms if budget is not None else {}
     budgets = {}
     for model, history in compared.items():
         pair = REFERENCE_PAIR_OF[model]
