@@ -67,3 +67,19 @@ def test_documented_commands_parse():
                 pytest.fail(f"{page.relative_to(ROOT)}: {line}")
             seen += 1
     assert seen >= 20, seen
+
+
+def test_api_page_lists_the_names_of_import_hoist():
+    """The API page's first section documents exactly ``hoist.__all__``, each from the
+    module ``import hoist`` takes it from. Fails when a name is added to (or dropped from)
+    the package's face without its page entry, or documented from another module."""
+    import hoist
+    from hoist import _EXPORTS
+
+    text = (ROOT / "docs" / "api.md").read_text()
+    section = text.split("## The names of `import hoist`", 1)[1].split("\n## ", 1)[0]
+    documented = dict(
+        reversed(entry.rsplit(".", 1)) for entry in re.findall(r"^::: (\S+)$", section, re.M)
+    )
+    assert set(documented) == set(hoist.__all__)
+    assert all(documented[name] == _EXPORTS[name] for name in documented), documented
