@@ -10,6 +10,9 @@ import numpy as np
 from hoist.core.results import Progress
 from hoist.lumped.model import ChainModel
 
+#: simulated seconds between a backend's progress callbacks
+PROGRESS_INTERVAL = 0.5
+
 
 @dataclass
 class RunRecord:

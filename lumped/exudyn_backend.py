@@ -67,7 +67,7 @@ import numpy as np
 from hoist.core import interrupt
 from hoist.core.errors import HoistError
 from hoist.core.results import Progress
-from hoist.lumped.backend import RunRecord
+from hoist.lumped.backend import PROGRESS_INTERVAL, RunRecord
 from hoist.lumped.model import ChainModel
 
 #: Newton relative tolerance; 1e-8 stalls with bushing stiffness near 5e8 N/m
@@ -81,8 +81,6 @@ JACOBIAN_DRIFT = 0.05
 #: more per segment in the residual, large ones in the Jacobian of the top spring (a
 #: connector to a node has that node's square block); 32 to 128 run alike
 BLOCK_SEGMENTS = 64
-#: simulated seconds between progress callbacks
-PROGRESS_INTERVAL = 0.5
 
 
 def import_exudyn():

@@ -164,9 +164,9 @@ def test_pybullet_at_5_ms_with_2_m_whole_segments_ends_as_diverged(monkeypatch):
     backend no longer diverges there (its implicit solve now includes the pendulum
     torques): they are left out here to recreate the run."""
     import hoist
-    from hoist.lumped.pybullet_backend import _Scene
+    from hoist.lumped.pybullet.forces import ImplicitForces
 
-    monkeypatch.setattr(_Scene, "_pendulum", lambda self, tension, axis: 0.0 * axis[:, :2])
+    monkeypatch.setattr(ImplicitForces, "_pendulum", lambda self, tension, axis: 0.0 * axis[:, :2])
     scenario = S.replace("motion", initial_length=2.0).replace(
         "lumped", backend="pybullet", time_step=0.005, segment_length=2.0, top_segment="whole"
     )

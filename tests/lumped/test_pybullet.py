@@ -47,12 +47,12 @@ def short_trip(excitation=None, travel=20.0, backend="pybullet"):
 
 def kicked(scenario, kick):
     """The model and run record of ``scenario`` after ``kick(scene, client)`` at t = 0."""
-    from hoist.lumped.pybullet_backend import _Scene
+    from hoist.lumped.pybullet.scene import Scene
 
     model = build_model(scenario)
     client = pb.connect(pb.DIRECT)
     try:
-        scene = _Scene(pb, client, model)
+        scene = Scene(pb, client, model)
         kick(scene, client)
         record = RunRecord()
         scene.integrate(record, None, interrupt.StopFlag())
@@ -65,8 +65,8 @@ def free_vibration(scenario, kick=0.01):
     """End depths of the chain after the conveyance is given ``kick`` m/s, shape (n, 2)."""
 
     def push(scene, client):
-        position, speed = pb.getJointState(scene.hoist, 0, physicsClientId=client)[:2]
-        pb.resetJointState(scene.hoist, 0, position, speed - kick, physicsClientId=client)
+        position, speed = pb.getJointState(scene.world.hoist, 0, physicsClientId=client)[:2]
+        pb.resetJointState(scene.world.hoist, 0, position, speed - kick, physicsClientId=client)
 
     model, record = kicked(scenario, push)
     return model, np.array(record.end_depth)
@@ -129,7 +129,7 @@ def test_short_segments_stay_stable_at_a_large_step():
     scenario = hang(length=12.0, t_end=1.0, time_step=0.005, segment_length=2.0)
 
     def tilt(scene, client):
-        for j, body in enumerate(scene.bodies[0] + scene.bodies[1]):
+        for j, body in enumerate(scene.world.free_bodies()):
             spin = [0.0, 0.01 * (-1) ** j, 0.0]
             pb.resetBaseVelocity(body, [0.0, 0.0, 0.0], spin, physicsClientId=client)
 
