@@ -50,6 +50,9 @@ def check_settings(scenario: Scenario) -> None:
         [("validate.lumped.time_step", compared["time_step"])] if "time_step" in compared else []
     )
     steps += [("validate.convergence_time_steps", h) for h in v.convergence_time_steps]
+    steps += [
+        ("validate.convergence_galerkin_time_steps", h) for h in v.convergence_galerkin_time_steps
+    ]
     if not segment_tiles(scenario, dx):
         raise ScenarioError(
             dx_key,

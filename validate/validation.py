@@ -116,11 +116,24 @@ class Validation:
     def passed(self) -> bool:
         """All gates within tolerance, if studied the models converge, both ran inside
         their validity (unless ``[validate] expect_warnings``), no rope criterion is
-        violated and, with ``[validate] require_vv20``, every V&V 20 statement holds."""
+        violated, with ``[validate] require_vv20`` every V&V 20 statement holds and, with
+        ``[validate] require_model_form``, the converged models agree within the
+        uncertainty of their difference."""
         ok = all(r.passed for r in self.gates)
         valid = not self.validity_warnings or self.scenario.validate.expect_warnings
         converges = self.convergence is None or self.convergence.converges
-        return ok and valid and converges and self.criteria_passed and self.vv20_passed
+        passed = ok and valid and converges and self.criteria_passed and self.vv20_passed
+        return passed and self.model_form_passed
+
+    @property
+    def model_form_passed(self) -> bool:
+        """The model-form gate: with ``[validate] require_model_form``, the study estimated
+        the converged difference of the models and it lies within its own uncertainty."""
+        if not self.scenario.validate.require_model_form:
+            return True
+        budget = self.convergence.budget if self.convergence is not None else None
+        form = budget.model_form if budget is not None else None
+        return form is not None and form.estimated and not form.significant
 
     @property
     def criteria(self) -> dict[str, dict]:
@@ -227,8 +240,13 @@ class Validation:
             found += [
                 f"error budget ({pair}): {b.verdict()}"
                 for pair, b in budgets.items()
-                if b is not None and not b.holds
+                if b is not None and not (b.holds and b.complete)
             ]
+            form = study.budget.model_form if study.budget is not None else None
+            if form is not None and (form.significant or not form.estimated):
+                found.append(f"error budget (models): {form.sentence(study.budget.distance)}")
+        elif self.scenario.validate.require_model_form:
+            found.append("error budget: no convergence study, so no model-form term to gate")
         return found
 
     def notes(self) -> list[str]:

@@ -6,15 +6,26 @@ model settings the validation compares (which the studies run too).
 
 from __future__ import annotations
 
+import math
 import tomllib
 
 from hoist.core.errors import ScenarioError
 from hoist.core.models import MODELS
 from hoist.core.scenario import Scenario, scenario_from_dict
 
-#: the Galerkin settings compared where ``[validate]`` names none: the enriched basis is
-#: converged in n to 1e-5 at n = 5, and material damping is what a chain of bushings has
+#: the Galerkin settings compared where ``[validate.galerkin]`` names none: the enriched
+#: basis is converged in n to 1e-5 at n = 5, and material damping is what a chain of
+#: bushings has
 CONVERGED_GALERKIN = {"basis": "enriched", "modes": 10, "damping_model": "material"}
+#: the largest step of the compared Galerkin model, s: its time error must stay a tenth of
+#: the budget's largest term (chosen by benchmarks/bench_galerkin_step.py; docs/theory)
+CONVERGED_STEP = 0.002
+
+
+def converged_step(output_dt: float) -> float:
+    """The compared Galerkin model's step where ``[validate.galerkin]`` names none: the
+    largest step of at most :data:`CONVERGED_STEP` that divides ``output_dt``, s."""
+    return output_dt / math.ceil(output_dt / CONVERGED_STEP * (1.0 - 1e-9))
 
 
 def compared_settings(
@@ -22,7 +33,7 @@ def compared_settings(
 ) -> Scenario:
     """``scenario`` with the model settings the validation compares.
 
-    The Galerkin model converged (:data:`CONVERGED_GALERKIN`, at ``[galerkin]``'s step)
+    The Galerkin model converged (:data:`CONVERGED_GALERKIN`, at :func:`converged_step`)
     unless ``[validate.galerkin]`` says otherwise; the lumped model as ``[lumped]`` unless
     ``[validate.lumped]`` says otherwise (its ``backend`` at that backend's own
     defaults). ``modes`` and ``backend`` (from the command line) replace those in turn.
@@ -30,7 +41,11 @@ def compared_settings(
     (:func:`hoist.validate.settings.compared_scenario` does that); the studies, which
     compare nothing, run these settings by default too.
     """
-    galerkin = {**CONVERGED_GALERKIN, **scenario.validate.galerkin.changes()}
+    galerkin = {
+        **CONVERGED_GALERKIN,
+        "time_step": converged_step(scenario.output.dt),
+        **scenario.validate.galerkin.changes(),
+    }
     if modes is not None:
         # --modes 0 is refused by the declared bound of galerkin.modes, not read as unset
         galerkin["modes"] = modes

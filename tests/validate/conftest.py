@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from hoist.core.overrides import CONVERGED_GALERKIN, converged_step
 from hoist.core.provenance import RECORD, run_record
 from hoist.core.results import TimeHistory
 from hoist.core.scenario import Gate, load_scenario
@@ -27,7 +28,11 @@ def scenario():
         base.replace("motion", travel=150.0)
         .replace("output", t_end=60.0)
         .replace("validate", gates=gates, convergence=False)
-        .replace("galerkin", basis="enriched", modes=10, damping_model="material")
+        .replace(
+            "galerkin",
+            **CONVERGED_GALERKIN,
+            time_step=converged_step(base.output.dt),
+        )
     )
 
 

@@ -222,7 +222,9 @@ def test_suite_command_on_a_short_case(tmp_path, capsys):
     from hoist.core.scenario import load_scenario
 
     base = load_scenario(str(suite_path("ci").parent / "ci-short-lowering.toml"))
-    short = base.replace("output", t_end=12.0).replace("validate", convergence=False, window_s=4.0)
+    # 20 s: in the first 16 s the 1 m chain is 3 % from the step-converged Galerkin model,
+    # past the case's 3 % gate (the full 29 s case: 1.2 %)
+    short = base.replace("output", t_end=20.0).replace("validate", convergence=False, window_s=4.0)
     (tmp_path / "short.toml").write_text(short.to_toml())
     (tmp_path / "suite.toml").write_text(
         '[[case]]\nname = "ok"\nscenario = "short.toml"\n\n'

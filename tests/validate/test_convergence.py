@@ -81,7 +81,7 @@ def test_budget_names_the_dominant_term():
     """0.6 % distance against dx 0.9 %, h 0.01 %, modes 1e-5: within, dx dominates; a
     2 % distance exceeds; a missing term leaves the budget unjudged."""
     budget = Budget(0.006, {"modes": 1e-7, "dx": 0.009, "h": 1e-4})
-    assert budget.holds and budget.dominant == "dx" and "dx dominates" in budget.verdict()
+    assert budget.holds and budget.dominant == "dx" and "dx is the largest" in budget.verdict()
     assert not Budget(0.02, budget.terms).holds
     incomplete = Budget(0.02, {"h": 1e-4}, ("dx",))
     assert incomplete.holds and "not judged" in incomplete.verdict()
@@ -201,3 +201,76 @@ def test_levels_on_worker_processes_give_the_serial_study(scenario):
 
     np.testing.assert_equal(numbers(parallel), numbers(serial))  # NaN equals NaN here
     assert {r.family for r in serial.rows} >= {"lumped-dx-exact", "lumped-dx-exact-limit"}
+
+
+def _two_model_study(offset: float):
+    """Levels of a chain whose limit is u* + offset w and a Galerkin model whose limit
+    is u*: dx errors c dx^2 (exact top segment, 20, 10, 5 m, at the compared step), h
+    errors c h^2 of both models (the compared run the finest level), the compared chain
+    a whole 1 m chain with its own first-order dx error."""
+    from hoist.validate.convergence import _budget
+
+    def chain(dx_error, h):
+        return {
+            ch: EXACT[ch] + offset * SHAPE[ch] + dx_error[ch] + 20.0 * h**2 * SHAPE[ch]
+            for ch in EXACT
+        }
+
+    whole = {ch: 0.004 * SHAPE[ch] for ch in EXACT}  # the compared chain's dx error
+    h0 = 0.002
+    exact = [
+        (x, chain({ch: 1e-6 * x**2 * SHAPE[ch] for ch in EXACT}, h0)) for x in (20.0, 10.0, 5.0)
+    ]
+    steps = [(h, chain(whole, h)) for h in (0.01, 0.005, h0)]
+    galerkin = [
+        (h, {ch: EXACT[ch] + 5.0 * h**2 * SHAPE[ch] for ch in EXACT}) for h in (0.01, 0.005, h0)
+    ]
+    runs = {
+        "lumped-dx": [(1.0, chain(whole, h0), 1.0, True)],
+        "lumped-dx-exact": [(x, u, 1.0, False) for x, u in exact],
+        "lumped-dt": [(h, u, 1.0, h == h0) for h, u in steps],
+        "galerkin-h": [(h, u, 1.0, h == h0) for h, u in galerkin],
+    }
+    estimates = {
+        name: estimate(FAMILIES[name], [(lv, u) for lv, u, *_ in levels])
+        for name, levels in runs.items()
+        if len(levels) > 1
+    }
+    reference = {"galerkin": galerkin[-1][1], "lumped": chain(whole, h0)}
+    return _budget(reference, estimates, runs, ("galerkin", "lumped"))
+
+
+@pytest.mark.parametrize("offset", [0.0, 2e-4, 1e-3])
+def test_model_form_recovers_a_difference_put_in_on_purpose(offset):
+    """Chain and Galerkin levels built so that the converged chain lies ``offset`` (times
+    a known shape) from the converged Galerkin model, beside dx and h errors of both: the
+    model-form term recovers that distance within its uncertainty, is significant only
+    when it is there, and the compared distance lies within the numerical terms plus it.
+    Fails if the chain's h correction is applied to the wrong limit, a limit is taken
+    from the wrong family, or the Galerkin step limit is left out."""
+    budget = _two_model_study(offset)
+    form = budget.model_form
+    want = distance({ch: EXACT[ch] + offset * SHAPE[ch] for ch in EXACT}, EXACT)
+    assert form.estimated
+    assert abs(form.difference - want) <= max(form.uncertainty, 1e-12)
+    assert form.significant == (offset > 0.0)
+    if offset:
+        assert form.uncertainty < want / 2
+    assert budget.distance <= budget.total + form.difference
+    assert "lumped-dx-exact and lumped-dt" in form.how
+
+
+def test_model_form_needs_every_family():
+    """Without the Galerkin step family the converged difference is not estimated, and
+    the budget says which estimate is missing instead of calling it zero."""
+    from hoist.validate.convergence import _budget
+
+    runs = {"lumped-dx": [(x, level(x, 1.0), 1.0, x == 1.0) for x in (4.0, 2.0, 1.0)]}
+    estimates = {
+        "lumped-dx": estimate(FAMILIES["lumped-dx"], [(x, u) for x, u, *_ in runs["lumped-dx"]])
+    }
+    budget = _budget(
+        {"galerkin": EXACT, "lumped": level(1.0, 1.0)}, estimates, runs, ("galerkin", "lumped")
+    )
+    assert not budget.model_form.estimated
+    assert "no estimate of h, galerkin h" in budget.verdict()

@@ -133,8 +133,7 @@ def test_convergence_violation_is_a_failure(passing):
     """u1 error growing from 0.02 to 0.04 under refinement fails the convergence testcase."""
     worse = dataclasses.replace(passing, convergence=study([0.05, 0.02, 0.04]))
     (suite,) = parse([outcome(worse)]).findall("testsuite")
-    convergence = suite.findall("testcase")[-1]
-    assert convergence.get("name") == "convergence"
+    (convergence,) = [tc for tc in suite.findall("testcase") if tc.get("name") == "convergence"]
     (failure,) = convergence.findall("failure")
     assert failure.get("message").startswith("1 refinement made the agreement worse")
     assert "n = 10 -> sine basis n = 20): u1 rel_l2 rose from 0.02 to 0.04" in failure.text
@@ -214,3 +213,29 @@ def test_violated_criterion_fails_its_own_testcase(passing):
     assert counts(suite)["failures"] == 1
     props = {p.get("name"): p.get("value") for p in suite.iter("property")}
     assert props["verdict"] == "fail"
+
+
+@pytest.mark.parametrize("required", [False, True])
+def test_model_form_is_reported_and_gated_on_request(passing, required):
+    """A converged difference larger than its uncertainty is a warning and an "error
+    budget" testcase that only reports it, unless [validate] require_model_form makes it
+    a gate: then the check fails and the testcase is a failure naming the difference.
+    Fails if the term is silently dropped, or gates a scenario that did not ask."""
+    from hoist.validate.convergence import Budget
+    from hoist.validate.convergence.budget import ModelForm
+
+    form = ModelForm(0.0016, 0.0001, "lumped-dx-exact and lumped-dt extrapolated against ...")
+    budget = Budget(0.0064, {"dx": 0.0095, "galerkin h": 0.0001}, model_form=form)
+    scenario = passing.scenario.replace("validate", require_model_form=required)
+    v = dataclasses.replace(
+        passing, scenario=scenario, convergence=ConvergenceStudy([], 0.005, budget=budget)
+    )
+    assert v.passed == (not required)
+    assert any("LARGER than its uncertainty" in w for w in v.warnings())
+    (suite,) = parse([outcome(v)]).findall("testsuite")
+    (tc,) = [tc for tc in suite.findall("testcase") if tc.get("name") == "error budget"]
+    if required:
+        (failure,) = tc.findall("failure")
+        assert failure.get("message").startswith("converged difference (model form) 0.16 %")
+    else:
+        assert kinds(tc) == [] and "reported, not gated" in tc.find("system-out").text

@@ -19,6 +19,64 @@ def percent(value: float) -> str:
 
 
 @dataclass(frozen=True)
+class ModelForm:
+    """The converged difference: how far apart the two models are once every refinement
+    is extrapolated (the chain's dx and h, the Galerkin step), in the budget's measure.
+
+    What remains of the compared distance when discretisation is taken out is a
+    difference of formulation, not of resolution: a budget whose numerical terms hide it
+    would call the whole distance discretisation.
+
+    Attributes
+    ----------
+    difference : float
+        Relative L2 of u1 and u2 together between the chain's limit and the Galerkin
+        model's limit (nan: not estimated), normalised by the Galerkin limit.
+    uncertainty : float
+        Of ``difference``, from the fits: for each extrapolation its factor of safety
+        less one times the finest level's distance to its estimate, summed, plus the
+        Galerkin modes term.
+    how : str
+        Which families gave the limits, or why there is no estimate.
+    limits : dict of str to dict
+        The two limits on the comparison grid, by model (u1, u2).
+    """
+
+    difference: float
+    uncertainty: float
+    how: str
+    limits: dict[str, dict[str, np.ndarray]] = field(
+        default_factory=dict, compare=False, repr=False
+    )
+
+    @property
+    def estimated(self) -> bool:
+        return bool(np.isfinite(self.difference))
+
+    @property
+    def significant(self) -> bool:
+        """Estimated and larger than its own uncertainty: the converged models differ."""
+        return self.estimated and bool(self.difference > self.uncertainty)
+
+    def sentence(self, distance: float) -> str:
+        """The converged difference and what share of the compared distance it is."""
+        if not self.estimated:
+            return f"converged difference (model form) not estimated: {self.how}"
+        found = (
+            f"converged difference (model form) {percent(self.difference)} +- "
+            f"{percent(self.uncertainty)} ({self.how})"
+        )
+        if not self.significant:
+            return found + ": within its uncertainty, the compared distance is discretisation"
+        share = min(self.difference / distance, 1.0) if distance > 0.0 else float("nan")
+        return (
+            found + f": LARGER than its uncertainty, about {100.0 * share:.0f} % of the "
+            f"compared distance {percent(distance)} is a difference of the models' "
+            "formulations, not of their discretisation"
+        )
+
+
+@dataclass(frozen=True)
 class Budget:
     """Is the distance of the compared runs within their numerical uncertainties?
 
@@ -34,6 +92,8 @@ class Budget:
         What ``distance`` measures, for the verdict.
     sources : dict of str to str
         The family that gave each term.
+    model_form : ModelForm or None
+        The converged difference of the two models (None: a budget against data).
     """
 
     distance: float
@@ -41,6 +101,7 @@ class Budget:
     missing: tuple[str, ...] = ()
     distance_label: str = "model distance"
     sources: dict[str, str] = field(default_factory=dict)
+    model_form: ModelForm | None = None
 
     @property
     def total(self) -> float:
@@ -73,11 +134,14 @@ class Budget:
                 f"{parts or 'none'}"
             )
         relation = "lies within" if self.holds else "EXCEEDS"
-        return (
+        found = (
             f"{self.distance_label} {percent(self.distance)} {relation} the sum of the "
-            "uncertainties "
-            f"{percent(self.total)} ({parts}); {self.dominant} dominates"
+            f"numerical uncertainties {percent(self.total)} ({parts}); {self.dominant} "
+            "is the largest of them"
         )
+        if self.model_form is not None:
+            found += "; " + self.model_form.sentence(self.distance)
+        return found
 
 
 def _budget(reference, estimates, runs, pair: tuple[str, str]) -> Budget:
@@ -109,7 +173,53 @@ def _budget(reference, estimates, runs, pair: tuple[str, str]) -> Budget:
     missing = [term for term in missing if term not in terms]
     first, second = pair
     distance = _distance(reference[second], reference[first])
-    return Budget(distance, terms, tuple(missing), sources=sources)
+    form = _model_form(reference, estimates, runs, sources, terms)
+    return Budget(distance, terms, tuple(missing), sources=sources, model_form=form)
+
+
+def _limit_error(est, levels) -> float:
+    """Uncertainty of a family's Richardson estimate itself: its factor of safety less
+    one (the margin the grid convergence index adds beyond the estimate) times the
+    finest level's distance to the estimate."""
+    finest = min(levels, key=lambda lv: FAMILIES[est.family].size(lv[0]))[1]
+    return (est.safety - 1.0) * _distance(finest, est.extrapolated)
+
+
+def _model_form(reference, estimates, runs, sources, terms) -> ModelForm:
+    """The chain's limit (its dx families' most certain estimate, moved by its h family's
+    correction at the compared step) against the Galerkin model's step limit.
+
+    Both dx families (whole segments and the exact top segment) converge to the same
+    continuum; the limit with the smaller uncertainty of its own is taken (the exact top
+    segment's, where both ran: the whole segments' first-order error is large). The
+    chain's dx and h errors are taken as separable to leading order, so the h correction
+    measured on the compared chain applies to that limit; the Galerkin model's modes
+    error (spectral, the modes term) only widens the uncertainty.
+    """
+
+    def levels(est):
+        return [(lv, u) for lv, u, *_ in runs[est.family]]
+
+    dx_estimates = [est for est in estimates.values() if FAMILIES[est.family].term == "dx"]
+    needed = {"dx": bool(dx_estimates), "h": "h" in sources, "galerkin h": "galerkin h" in sources}
+    absent = [term for term, found in needed.items() if not found]
+    if absent:
+        return ModelForm(float("nan"), float("nan"), f"no estimate of {', '.join(absent)}")
+    dx_est = min(dx_estimates, key=lambda est: _limit_error(est, levels(est)))
+    h_est, galerkin_est = estimates[sources["h"]], estimates[sources["galerkin h"]]
+    compared_chain = reference[FAMILIES[dx_est.family].model]
+    chain = {
+        ch: dx_est.extrapolated[ch] + h_est.extrapolated[ch] - compared_chain[ch] for ch in STUDIED
+    }
+    galerkin = galerkin_est.extrapolated
+    error = sum(_limit_error(est, levels(est)) for est in (dx_est, h_est, galerkin_est))
+    return ModelForm(
+        _distance(chain, galerkin),
+        error + terms.get("modes", 0.0),
+        f"{dx_est.family} and {h_est.family} extrapolated against {galerkin_est.family} "
+        "extrapolated",
+        {"lumped": chain, "galerkin": galerkin},
+    )
 
 
 def reference_budgets(

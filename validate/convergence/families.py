@@ -125,6 +125,19 @@ FAMILIES: dict[str, Family] = {
             worse=_GALERKIN_WORSE,
         ),
         Family(
+            "galerkin-h",
+            "galerkin",
+            "Galerkin h = {:g} ms",
+            scale=1e3,
+            marker="x",
+            setting="time_step",
+            formal_order=2.0,  # generalized-alpha, second order (galerkin/solver.py)
+            term="galerkin h",
+            extrapolated="galerkin-h-limit",
+            worse="a shorter step moved the Galerkin model away from the lumped run: its "
+            "integration is not converged",
+        ),
+        Family(
             "lumped-dx",
             "lumped",
             "chain dx = {:g} m",
@@ -177,6 +190,20 @@ FAMILIES: dict[str, Family] = {
             "chain, exact top segment, Richardson dx -> 0",
             ranked=False,
             marker="P",
+        ),
+        Family(
+            "galerkin-h-limit",
+            "galerkin",
+            "Galerkin, Richardson h -> 0",
+            ranked=False,
+            marker="X",
+        ),
+        Family(
+            "lumped-limit",
+            "lumped",
+            "chain, Richardson dx -> 0 and h -> 0",
+            ranked=False,
+            marker="h",
         ),
     )
 }

@@ -23,6 +23,36 @@ def segment_tiles(scenario: Scenario, segment_length: float) -> bool:
     return whole_multiple(scenario.motion.initial_length, segment_length) is not None
 
 
+#: the coarser levels a step family derives, as multiples of the compared step: the
+#: smallest step dividing the output interval at least this many times the compared one
+STEP_RATIOS = (2.0, 5.0)
+#: the exact-top-segment dx levels derived, as multiples of the compared segment length
+EXACT_SEGMENT_RATIOS = (20.0, 10.0, 5.0)
+#: the whole-segment dx levels derived (where they tile the initial rope length)
+WHOLE_SEGMENT_RATIOS = (4.0, 2.0)
+
+
+def coarser_steps(output_dt: float, step: float) -> tuple[float, ...]:
+    """The derived levels of a time-step family: for each of :data:`STEP_RATIOS`, the
+    smallest step that divides ``output_dt`` and is at least that many times ``step``
+    (none past ``output_dt`` itself), s.
+
+    Coarser levels cost less than the compared run; a step must divide the output
+    interval, so the levels are ``output_dt / k`` for whole k.
+    """
+    found = []
+    for ratio in STEP_RATIOS:
+        parts = int(output_dt / (ratio * step) * (1.0 + 1e-9))
+        if parts >= 1:
+            found.append(output_dt / parts)
+    return tuple(sorted(set(found), reverse=True))
+
+
+def _levels_or_derived(given: tuple[float, ...], derived: tuple[float, ...]) -> tuple:
+    """A family's levels: those of the file, or, where it gives none, the derived ones."""
+    return given if given else derived
+
+
 def _galerkin_levels(
     scenario: Scenario, as_specified: Scenario | None, notes: list[str]
 ) -> list[tuple[str, float, dict | None]]:
@@ -46,6 +76,11 @@ def _galerkin_levels(
         for n in levels:
             same = basis == g.basis and n == g.modes
             plan.append((f"galerkin-{basis}", n, None if same else {"modes": n, "basis": basis}))
+    steps = _levels_or_derived(
+        v.convergence_galerkin_time_steps, coarser_steps(scenario.output.dt, g.time_step)
+    )
+    for h in sorted(set(steps) | {g.time_step}, reverse=True):
+        plan.append(("galerkin-h", h, None if h == g.time_step else {"time_step": h}))
     return plan
 
 
@@ -61,18 +96,29 @@ def _lumped_levels(
     whole-segment levels are then run only with ``convergence_thorough``.
     """
     lump, v = scenario.lumped, scenario.validate
-    exact_family = lump.top_segment == "whole" and bool(v.convergence_exact_segment_lengths)
+    dx = lump.segment_length
+    exact_lengths = _levels_or_derived(
+        v.convergence_exact_segment_lengths, tuple(r * dx for r in EXACT_SEGMENT_RATIOS)
+    )
+    whole_lengths = _levels_or_derived(
+        v.convergence_segment_lengths,
+        tuple(r * dx for r in WHOLE_SEGMENT_RATIOS if segment_tiles(scenario, r * dx)),
+    )
+    steps = _levels_or_derived(
+        v.convergence_time_steps, coarser_steps(scenario.output.dt, lump.time_step)
+    )
+    exact_family = lump.top_segment == "whole"
     plan: list[tuple[str, float, dict | None]] = []
     for family, key, values in (
-        ("lumped-dx", "segment_length", v.convergence_segment_lengths),
-        ("lumped-dx-exact", "segment_length", v.convergence_exact_segment_lengths),
-        ("lumped-dt", "time_step", v.convergence_time_steps),
+        ("lumped-dx", "segment_length", whole_lengths),
+        ("lumped-dx-exact", "segment_length", exact_lengths),
+        ("lumped-dt", "time_step", steps),
     ):
         own = getattr(lump, key)
         fixed = dict(FAMILIES[family].fixed)
         fixed |= {k: getattr(lump, k) for k in FAMILIES[family].kept}
         if fixed and not exact_family:
-            if values:
+            if v.convergence_exact_segment_lengths:
                 notes.append(
                     f"{family}: not run: the compared chain has the exact top segment, so "
                     "lumped-dx is that family"

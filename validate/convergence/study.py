@@ -103,6 +103,10 @@ def convergence_study(
         if extrapolated and family in estimates:
             rows.append(row(extrapolated, 0.0, estimates[family].extrapolated, float("nan"), False))
 
+    budget = _budget(reference, estimates, runs, pair)
+    chain_limit = budget.model_form.limits.get("lumped")
+    if chain_limit is not None:
+        rows.append(row("lumped-limit", 0.0, chain_limit, float("nan"), False))
     findings = tuple(
         f.name
         for f in FAMILIES.values()
@@ -113,7 +117,7 @@ def convergence_study(
         v.convergence_slack,
         compared={m: MODEL_INFO[m].settings_line(scenarios[m], brief=True) for m in pair},
         estimates=estimates,
-        budget=_budget(reference, estimates, runs, pair),
+        budget=budget,
         notes=notes,
         findings_of=findings,
     )

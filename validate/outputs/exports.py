@@ -10,7 +10,7 @@ import numpy as np
 
 from hoist.core.files import atomic_open, write_text
 from hoist.core.results import partial_path
-from hoist.validate.convergence import STUDIED, ConvergenceStudy
+from hoist.validate.convergence import STUDIED, Budget, ConvergenceStudy
 from hoist.validate.gate import write_metric_table
 
 if TYPE_CHECKING:
@@ -23,7 +23,8 @@ def write_results(validation: Validation, out_dir: Path, suffix: str = ".csv") -
     Writes ``galerkin<suffix>``, ``lumped<suffix>``, ``paper-model<suffix>`` (the
     paper's formulation, when run) and ``reference<suffix>`` (with ``--reference``),
     each with ``.json`` metadata beside it,
-    ``metrics<suffix>``, ``convergence<suffix>`` (with the study) and ``scenario.toml``
+    ``metrics<suffix>``, ``convergence<suffix>`` and ``budget<suffix>`` (with the study)
+    and ``scenario.toml``
     (the compared scenario) into ``out_dir``; ``suffix`` is ".csv" or ".tsv"
     (tab-separated, for ADAMS spline import).
     """
@@ -42,6 +43,9 @@ def write_results(validation: Validation, out_dir: Path, suffix: str = ".csv") -
         paths.append(
             write_convergence_table(validation.convergence, out_dir / f"convergence{suffix}")
         )
+        if validation.convergence.budget is not None:
+            budget = validation.convergence.budget
+            paths.append(write_budget_table(budget, out_dir / f"budget{suffix}"))
     scenario_file = out_dir / "scenario.toml"
     write_text(scenario_file, validation.scenario.to_toml())
     paths.append(scenario_file)
@@ -75,6 +79,33 @@ def write_convergence_table(study: ConvergenceStudy, path: Path) -> Path:
                 + [f"{r.wall_time_s:.2f}", int(r.compared)]
                 + [_number(r.observed_order, ".4g"), _number(r.uncertainty, ".6g")]
             )
+    return path
+
+
+def write_budget_table(budget: Budget, path: Path) -> Path:
+    """The error budget, one row per line of it.
+
+    Columns: item (``distance``, ``term``, ``model_form``), name (the term, e.g. ``dx``,
+    ``galerkin h``), value (relative L2 of u1 and u2 together; empty: not estimated),
+    uncertainty (of the model form), source (the family that gave it, or how the model
+    form was found).
+    """
+    path = Path(path)
+    rows = [("distance", budget.distance_label, budget.distance, float("nan"), "")]
+    rows += [
+        ("term", k, v, float("nan"), budget.sources.get(k, "")) for k, v in budget.terms.items()
+    ]
+    rows += [("term", k, float("nan"), float("nan"), "not estimated") for k in budget.missing]
+    form = budget.model_form
+    if form is not None:
+        rows.append(
+            ("model_form", "converged difference", form.difference, form.uncertainty, form.how)
+        )
+    with atomic_open(path, newline="") as fh:
+        writer = csv.writer(fh, delimiter="\t" if path.suffix.lower() == ".tsv" else ",")
+        writer.writerow(["item", "name", "value", "uncertainty", "source"])
+        for item, name, value, error, source in rows:
+            writer.writerow([item, name, _number(value, ".6g"), _number(error, ".6g"), source])
     return path
 
 

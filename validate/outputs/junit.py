@@ -145,6 +145,24 @@ def _convergence_testcase(outcome: CaseOutcome, study: ConvergenceStudy | None) 
     return tc
 
 
+def _budget_testcase(outcome: CaseOutcome, study: ConvergenceStudy) -> TestCase:
+    """The error budget with its model-form term: judged with ``[validate]
+    require_model_form``, else reported."""
+    tc = _testcase(outcome, "error budget")
+    budget = study.budget
+    form = budget.model_form
+    summary = form.sentence(budget.distance) if form is not None else "no model-form term"
+    if outcome.validation.partial:
+        tc.result = [Skipped("not judged, a result is partial")]
+    elif outcome.validation.scenario.validate.require_model_form:
+        _judged(outcome, tc, outcome.validation.model_form_passed, summary, budget.verdict())
+    else:
+        tc.system_out = (
+            f"reported, not gated ([validate] require_model_form = false): {budget.verdict()}"
+        )
+    return tc
+
+
 def _vv20_testcase(outcome: CaseOutcome) -> TestCase:
     """The V&V 20 statement: judged with ``[validate] require_vv20``, else reported."""
     from hoist.validate.vv20 import vv20_table
@@ -244,6 +262,8 @@ def case_testsuite(outcome: CaseOutcome) -> TestSuite:
             )
         testcases.append(_criteria_testcase(outcome))
         testcases.append(_convergence_testcase(outcome, v.convergence))
+        if v.convergence is not None and v.convergence.budget is not None:
+            testcases.append(_budget_testcase(outcome, v.convergence))
         if v.vv20 is not None:
             testcases.append(_vv20_testcase(outcome))
         if case.expect == "fail" and not v.partial:

@@ -180,6 +180,27 @@ def _level(row) -> dict:
     return out
 
 
+def _budget_terms(budget) -> dict:
+    """The budget's numbers: distance, terms by name (with the family of each), the model
+    form's difference and uncertainty (null where not estimated)."""
+    form = budget.model_form
+    return {
+        "distance": _number(budget.distance),
+        "terms": {k: _number(v) for k, v in budget.terms.items()},
+        "sources": dict(budget.sources),
+        "missing": list(budget.missing),
+        "holds": budget.holds,
+        "model_form": None
+        if form is None
+        else {
+            "difference": _number(form.difference),
+            "uncertainty": _number(form.uncertainty),
+            "significant": form.significant,
+            "how": form.how,
+        },
+    }
+
+
 def convergence_summary(study: ConvergenceStudy | None) -> dict | None:
     """Verdict, slack, violations and every level of the study (None when not run)."""
     if study is None:
@@ -189,6 +210,7 @@ def convergence_summary(study: ConvergenceStudy | None) -> dict | None:
         "slack": study.slack,
         "compared": dict(study.compared),
         "budget": None if study.budget is None else study.budget.verdict(),
+        "budget_terms": None if study.budget is None else _budget_terms(study.budget),
         "reference_budgets": {p: b.verdict() for p, b in study.reference_budgets.items()},
         "notes": list(study.notes),
         "violations": study.violations(),

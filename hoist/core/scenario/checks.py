@@ -12,13 +12,18 @@ from hoist.core.models import MODEL_INFO
 from hoist.core.scenario.settings import GalerkinSettings, LumpedSettings
 from hoist.core.schema import Section, changes_table, setting
 
+#: what an empty list of time steps of the convergence study means
+_DERIVED_STEPS = (
+    "[]: the smallest steps dividing output.dt at least 2 and 5 times the compared step"
+)
 #: the changes ``[validate.galerkin]`` makes to ``[galerkin]`` for the comparison
 ComparedGalerkin = changes_table(
     GalerkinSettings,
     "ComparedGalerkin",
-    "The Galerkin model as compared: each key left out is the converged model's (enriched "
-    "basis, n = 10, material damping), or [galerkin]'s time step.",
-    "left out: the converged model's, or [galerkin]'s time step",
+    "The Galerkin model as compared: each key left out is the converged model's: enriched "
+    "basis, n = 10, material damping, and the largest step of at most 2 ms that divides "
+    "output.dt (its time error a tenth of the budget's largest term, docs/theory).",
+    "left out: the converged model's",
     __name__,
 )
 #: the changes ``[validate.lumped]`` makes to ``[lumped]`` for the comparison
@@ -304,7 +309,7 @@ class ValidateSettings(Section):
         (),
         unit="m",
         bound="positive",
-        placeholder="[]: none",
+        placeholder="[]: 4 and 2 times the compared segment length, where they fit",
     )
     convergence_exact_segment_lengths: tuple[float, ...] = setting(
         "numbers",
@@ -315,7 +320,7 @@ class ValidateSettings(Section):
         (),
         unit="m",
         bound="positive",
-        placeholder="[]: none",
+        placeholder="[]: 20, 10 and 5 times the compared segment length",
     )
     convergence_thorough: bool = setting(
         "boolean",
@@ -329,7 +334,16 @@ class ValidateSettings(Section):
         (),
         unit="s",
         bound="positive",
-        placeholder="[]: none",
+        placeholder=_DERIVED_STEPS,
+    )
+    convergence_galerkin_time_steps: tuple[float, ...] = setting(
+        "numbers",
+        "Coarser time steps of the compared Galerkin model in the study (family galerkin-h); "
+        "each must divide output.dt",
+        (),
+        unit="s",
+        bound="positive",
+        placeholder=_DERIVED_STEPS,
     )
     convergence_slack: float = setting(
         "number",
@@ -338,6 +352,13 @@ class ValidateSettings(Section):
         "only by noise",
         0.005,
         bound="non-negative",
+    )
+    require_model_form: bool = setting(
+        "boolean",
+        "Make the budget's model-form term a gate: the check also fails when the converged "
+        "models (every refinement extrapolated) differ by more than that difference's own "
+        "uncertainty, or when the study cannot estimate it",
+        False,
     )
     require_vv20: bool = setting(
         "boolean",

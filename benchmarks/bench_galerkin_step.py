@@ -1,0 +1,109 @@
+"""Time step of the compared Galerkin model: its error at each step against a fine one.
+
+The Galerkin model as ``hoist validate`` compares it (enriched basis, n = 10, material
+damping) on the paper presets and the CI cases of ``validate/suites/ci.toml``: relative L2
+of u1 against the same model at :data:`FINE_STEP`, as the validation compares
+(t > 1 s). The default step (``galerkin.time_step``) must keep this error at most a tenth
+of the largest term of the validation's error budget (the dx term of the 1 m chain, at
+least about 1 % on the presets; :data:`BOUND` is a tenth of the smallest such term
+measured on the CI cases), so that the budget's galerkin h term never matters to the
+verdict; ``hoist validate`` reports the term itself on every run.
+
+    python benchmarks/bench_galerkin_step.py            # every case
+    python benchmarks/bench_galerkin_step.py --quick    # two short cases
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from bench_lumped import agreement
+from common import measure, row
+
+from hoist import galerkin
+from hoist.core.overrides import compared_settings
+from hoist.core.scenario import GalerkinSettings, load_scenario
+
+SUITES = Path(__file__).resolve().parents[1] / "validate" / "suites"
+PRESETS = ("paper-fig6", "paper-fig7", "paper-fig9", "paper-fig13", "paper-fig14")
+CI_CASES = (
+    "ci-fig6-first-passage",
+    "ci-short-lowering",
+    "ci-short-asymmetric",
+    "ci-short-hoisting",
+    "ci-short-s-curve",
+    "ci-pybullet-short",
+)
+#: the steps measured, s (each divides the 10 ms output interval)
+STEPS = (0.005, 0.0025, 0.002, 0.001)
+#: the step of the reference run, s: second order, so 0.25 ms is about 400 times more
+#: accurate than 5 ms
+FINE_STEP = 0.00025
+#: the bound the default step must hold: a tenth of the smallest dx term (about 0.5 % of
+#: u1 on the short CI cases)
+BOUND = 0.0005
+
+
+def cases(quick: bool) -> dict:
+    """Name -> the compared scenario (the Galerkin settings ``hoist validate`` runs)."""
+    if quick:
+        chosen = {
+            "paper-fig6 to 30 s": load_scenario("paper-fig6").replace("output", t_end=30.0),
+            "ci-short-lowering": load_scenario(SUITES / "ci-short-lowering.toml"),
+        }
+    else:
+        chosen = {name: load_scenario(name) for name in PRESETS}
+        chosen |= {name: load_scenario(SUITES / f"{name}.toml") for name in CI_CASES}
+    return {name: compared_settings(s) for name, s in chosen.items()}
+
+
+def study(quick: bool) -> dict[float, list[tuple[str, float, float, float]]]:
+    """Per time step: (case, u1 rel L2 against the fine step, wall s, CPU s)."""
+    out: dict[float, list] = {h: [] for h in STEPS}
+    for name, scenario in cases(quick).items():
+        reference = galerkin.simulate(scenario.replace("galerkin", time_step=FINE_STEP))
+        for h in STEPS:
+            case = scenario.replace("galerkin", time_step=h)
+            history, wall, cpu = measure(lambda c=case: galerkin.simulate(c))
+            error = agreement(case, history, reference)["u1"][0]
+            out[h].append((name, error, wall, cpu))
+            print(f"  {name}, h = {1e3 * h:g} ms: u1 {100 * error:.4f} %, CPU {cpu:.2f} s")
+    return out
+
+
+def run(quick: bool) -> list[dict]:
+    """One row per time step: every case's u1 error, the total time of the runs."""
+    default = GalerkinSettings().time_step
+    rows = []
+    for h, results in study(quick).items():
+        worst = max(results, key=lambda r: r[1])
+        listed = ", ".join(f"{name} {100 * e:.4f} %" for name, e, _, _ in results)
+        bounded = h == default
+        rows.append(
+            row(
+                f"Galerkin as compared, h = {1e3 * h:g} ms"
+                + (" (the default)" if bounded else "")
+                + f": {len(results)} cases, total",
+                "python benchmarks/run.py --only galerkin_step" + (" --quick" if quick else ""),
+                sum(r[2] for r in results),
+                sum(r[3] for r in results),
+                accuracy=f"u1 rel L2 vs h = {1e3 * FINE_STEP:g} ms, worst "
+                f"{100 * worst[1]:.4f} % ({worst[0]}): {listed}",
+                target=f"every case <= {100 * BOUND:g} %" if bounded else "",
+                met=(worst[1] <= BOUND) if bounded else None,
+            )
+        )
+    return rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="two short cases")
+    args = parser.parse_args()
+    for r in run(args.quick):
+        print(f"{r['name']}: CPU {r['cpu_s']:.1f} s; {r['accuracy']}; met: {r['met']}")
+
+
+if __name__ == "__main__":
+    main()
