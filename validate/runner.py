@@ -221,13 +221,13 @@ def _run_and_compare(
             )
             study.notes += budget_notes
     statement = None
-    if scenario.uncertainty is not None:
-        steps = input_steps(scenario)
+    # stated with the study even without [uncertainty] (u_input = 0, said so)
+    if scenario.uncertainty is not None or study is not None:
+        steps = input_steps(scenario) if scenario.uncertainty is not None else []
         ran = [m for m in compared_models(scenario) if m in results]
         stepped = run_steps({m: per_model[m] for m in ran}, steps)
-        budget = study.budget if study is not None else None
         if main_pair == "models":
-            statement = assess(scenario, results, comparison, gates, budget, stepped, steps)
+            statement = assess(scenario, results, comparison, gates, study, stepped, steps)
         else:
             simulation = comparison.other_model
             band = input_band(results[simulation], [h[simulation] for h in stepped])

@@ -237,7 +237,7 @@ def run_steps(per_model: dict, steps: list[tuple[str, dict]]) -> list[dict]:
     return out
 
 
-def assess(scenario, histories: dict, comparison, gates, budget, stepped: list[dict], steps):
+def assess(scenario, histories: dict, comparison, gates, study, stepped: list[dict], steps):
     """The :class:`Vv20Study` of one validation.
 
     Parameters
@@ -250,19 +250,44 @@ def assess(scenario, histories: dict, comparison, gates, budget, stepped: list[d
         Their comparison.
     gates : sequence of Gate
         The gates; each max-bounded one of the compared pair gets a statement.
-    budget : Budget or None
-        The convergence study's error budget (u_num); None without the study.
+    study : ConvergenceStudy or None
+        The convergence study (u_num: its budget for u1, u2 together, its levels for
+        every other quantity); None without it.
     stepped : list of dict
         :func:`run_steps` at ``steps`` (:func:`input_steps`).
     """
     from hoist.studies.uncertainty.statistics import SCALAR_OUTPUTS, scalar_outputs
-    from hoist.validate.convergence import STUDIED, STUDIED_METRIC, _distance
+    from hoist.validate.convergence import (
+        STUDIED,
+        STUDIED_METRIC,
+        _distance,
+        quantity_uncertainties,
+    )
     from hoist.validate.metrics import compare
 
     reference = comparison.reference_model
     simulation = comparison.other_model
     names = [name for name, _ in steps]
     shifted = [compare(h, scenario, (reference, simulation)) for h in stepped]
+    gated = [g for g in gates if g.pair == "models" and g.max is not None]
+    nominal = {m: scalar_outputs(histories[m], scenario) for m in (simulation, reference)}
+
+    def evaluate(model: str, history) -> dict[str, float]:
+        """Every stated quantity with ``model``'s run replaced by ``history``."""
+        runs = {**{m: histories[m] for m in (simulation, reference)}, model: history}
+        c = compare(runs, scenario, (reference, simulation))
+        found = {f"{g.channel} {g.metric}": c.value(g.channel, g.metric) for g in gated}
+        outputs = {m: nominal[m] for m in nominal}
+        outputs[model] = scalar_outputs(history, scenario)
+        found |= {n: outputs[simulation][n] - outputs[reference][n] for n in nominal[simulation]}
+        return found
+
+    budget = study.budget if study is not None else None
+    u_num = (
+        quantity_uncertainties(study, {m: histories[m] for m in (simulation, reference)}, evaluate)
+        if study is not None
+        else {}
+    )
     u_num_joint = float("nan")
     notes = []
     if budget is not None and budget.complete:
@@ -295,13 +320,10 @@ def assess(scenario, histories: dict, comparison, gates, budget, stepped: list[d
             continue
         value = comparison.value(gate.channel, gate.metric)
         changes = [c.value(gate.channel, gate.metric) - value for c in shifted]
-        # the study measures u1 and u2 together in one metric: its u_num is theirs
-        studied = gate.channel in STUDIED and gate.metric == STUDIED_METRIC
-        u_num = u_num_joint if studied else float("nan")
+        quantity = f"{gate.channel} {gate.metric}"
         statements.append(
-            Vv20Statement(f"{gate.channel} {gate.metric}", value, u_num, rss(changes), 0.0)
+            Vv20Statement(quantity, value, u_num.get(quantity, float("nan")), rss(changes), 0.0)
         )
-    nominal = {m: scalar_outputs(histories[m], scenario) for m in (simulation, reference)}
     moved = [{m: scalar_outputs(h[m], scenario) for m in (simulation, reference)} for h in stepped]
     alone, cancelled = {}, []
     for name in nominal[simulation]:
@@ -313,7 +335,7 @@ def assess(scenario, histories: dict, comparison, gates, budget, stepped: list[d
         ]
         alone[name] = rss([m[simulation][name] - nominal[simulation][name] for m in moved])
         statement = Vv20Statement(
-            name, error, float("nan"), rss(paired), 0.0, SCALAR_OUTPUTS[name][0]
+            name, error, u_num.get(name, float("nan")), rss(paired), 0.0, SCALAR_OUTPUTS[name][0]
         )
         statements.append(statement)
         if statement.u_input < 0.5 * alone[name]:
@@ -328,10 +350,13 @@ def assess(scenario, histories: dict, comparison, gates, budget, stepped: list[d
             else ""
         )
     )
-    notes.append(
-        "u_num of the scalar outputs and of gates other than u1/u2 rel_l2 is not estimated "
-        "(the convergence study measures u1, u2 in relative L2): taken as 0"
-    )
+    if u_num:
+        notes.append(
+            "u_num of each gate and scalar output: from the study's levels, each quantity "
+            "extrapolated with its family's order (hoist.validate.convergence.quantities)"
+        )
+    if not steps:
+        notes.append("u_input = 0: the scenario has no [uncertainty] table (--uncertainty FILE)")
     notes.append("u_D = 0: the reference is a model, whose numerical uncertainty is in u_num")
     band = input_band(histories[simulation], [h[simulation] for h in stepped])
     return Vv20Study(statements, names, alone, band, notes)

@@ -18,7 +18,11 @@ from hoist.core.provenance import RECORD, data_sha256, differences, run_record
 from hoist.core.results import TimeHistory, sidecar_path
 from hoist.core.scenario import load_scenario
 
-COMPARED_GALERKIN = ["--basis", "enriched", "--modes", "10", "--damping-model", "material"]
+#: the Galerkin settings ``hoist validate`` compares (hoist.core.overrides)
+COMPARED_GALERKIN = [
+    *("--basis", "enriched", "--modes", "10", "--damping-model", "material"),
+    *("--time-step", "0.002"),
+]
 
 
 def one_line(err: str) -> str:

@@ -274,3 +274,68 @@ def test_model_form_needs_every_family():
     )
     assert not budget.model_form.estimated
     assert "no estimate of h, galerkin h" in budget.verdict()
+
+
+def test_quantity_uncertainty_from_the_levels():
+    """A scalar quantity that converges as q* + c h^2 over the Galerkin step levels (10,
+    5, 2 ms, compared 2 ms) and as q* + c dx over whole-segment levels (4, 2, 1 m): its
+    u_num is the root sum of squares of each term's factor of safety times the compared
+    run's distance to that family's Richardson limit, here exactly the true error. Fails
+    if a term is taken from another family, extrapolated with the wrong order, or the
+    terms are summed linearly."""
+    from hoist.core.results import TimeHistory
+    from hoist.validate.convergence import quantity_uncertainties
+
+    def run(q):
+        return TimeHistory(t=T, channels=dict(EXACT), meta={"q": q})
+
+    galerkin = [(h, run(1.0 + 50.0 * h**2), h == 0.002) for h in (0.01, 0.005, 0.002)]
+    chain = [(dx, run(1.0 + 0.01 * dx), dx == 1.0) for dx in (4.0, 2.0, 1.0)]
+    estimates = {
+        "galerkin-h": estimate(FAMILIES["galerkin-h"], [(h, level(h, 2.0)) for h, *_ in galerkin]),
+        "lumped-dx": estimate(FAMILIES["lumped-dx"], [(x, level(x, 1.0)) for x, *_ in chain]),
+    }
+    budget = Budget(
+        0.01,
+        {"galerkin h": 1e-4, "dx": 1e-2},
+        sources={"galerkin h": "galerkin-h", "dx": "lumped-dx"},
+    )
+    study = ConvergenceStudy(
+        [],
+        0.005,
+        estimates=estimates,
+        budget=budget,
+        histories={"galerkin-h": galerkin, "lumped-dx": chain},
+    )
+    compared = {"galerkin": galerkin[-1][1], "lumped": chain[-1][1]}
+    # the quantity is the difference of the two models' q, as a V&V 20 statement's E
+    runs = dict(compared)
+
+    def evaluate(model, history):
+        q = {**{m: h.meta["q"] for m, h in runs.items()}, model: history.meta["q"]}
+        return {"E": q["lumped"] - q["galerkin"]}
+
+    found = quantity_uncertainties(study, compared, evaluate)["E"]
+    want = np.hypot(SAFETY_OBSERVED * 50.0 * 0.002**2, SAFETY_OBSERVED * 0.01 * 1.0)
+    assert found == pytest.approx(want, rel=1e-6)
+
+
+@pytest.mark.exudyn
+def test_budget_of_a_short_case_adds_up_and_galerkin_h_is_second_order():
+    """The 200 m CI shaft with the study on, levels derived where its file gives none:
+    the Galerkin step family shows the generalized-alpha scheme's order 2 (within 0.1),
+    the compared distance lies within the numerical terms plus the converged difference,
+    and the model-form term is estimated from the exact top segment's family. Fails if
+    the step family is missing, mis-ordered or mis-sized, or the budget cannot add up."""
+    import hoist
+    from hoist.core.scenario import load_scenario
+    from hoist.validate.suite import suite_path
+
+    scenario = load_scenario(suite_path("ci").parent / "ci-short-lowering.toml")
+    study = hoist.cross_validate(scenario).convergence
+    assert study.estimates["galerkin-h"].order == pytest.approx(2.0, abs=0.1)
+    budget = study.budget
+    assert budget.complete and budget.sources["galerkin h"] == "galerkin-h"
+    form = budget.model_form
+    assert form.estimated and "lumped-dx-exact" in form.how
+    assert budget.distance <= budget.total + form.difference + form.uncertainty

@@ -33,7 +33,7 @@ replaced, and so are the helpers :mod:`hoist.validate.vv20` and the tests import
 (``_distance``, ``_budget``, ``_lumped_levels``).
 """
 
-from hoist.validate.convergence.budget import Budget, percent, reference_budgets
+from hoist.validate.convergence.budget import Budget, ModelForm, percent, reference_budgets
 from hoist.validate.convergence.budget import _budget as _budget
 from hoist.validate.convergence.families import FAMILIES, Family
 from hoist.validate.convergence.levels import LEVELS, MAX_LEVEL_COST, segment_tiles
@@ -50,6 +50,7 @@ from hoist.validate.convergence.numerics import (
     uncertainty,
 )
 from hoist.validate.convergence.numerics import _distance as _distance
+from hoist.validate.convergence.quantities import quantity_uncertainties
 from hoist.validate.convergence.results import ConvergenceRow, ConvergenceStudy
 from hoist.validate.convergence.study import convergence_study
 
@@ -67,9 +68,11 @@ __all__ = [
     "ConvergenceStudy",
     "Family",
     "FamilyEstimate",
+    "ModelForm",
     "convergence_study",
     "estimate",
     "percent",
+    "quantity_uncertainties",
     "reference_budgets",
     "relative_noise",
     "segment_tiles",

@@ -83,6 +83,10 @@ class ConvergenceStudy:
     findings_of : tuple of str
         Families whose worsening is a property of the formulation run (see
         :attr:`~hoist.validate.convergence.families.Family.finding_if`).
+    histories : dict of str to list
+        By family, each level's (level, TimeHistory, compared): what
+        :func:`~hoist.validate.convergence.quantities.quantity_uncertainties` evaluates
+        other quantities on.
     """
 
     rows: list[ConvergenceRow]
@@ -95,6 +99,7 @@ class ConvergenceStudy:
     #: by pair ("reference", "reference-lumped"): the compared run against the reference
     #: data, within the run's numerical uncertainty plus the data's (see reference_budgets)
     reference_budgets: dict[str, Budget] = field(default_factory=dict)
+    histories: dict[str, list] = field(default_factory=dict, repr=False)
 
     def _worsening(self) -> list[tuple[str, str]]:
         """(family, sentence) of each refinement that made the agreement worse."""

@@ -65,9 +65,11 @@ def convergence_study(
 
     histories = _run_levels(plan, scenarios, compared, workers)
     runs: dict[str, list[tuple[float, dict[str, np.ndarray], float, bool]]] = {}
+    kept: dict[str, list[tuple[float, TimeHistory, bool]]] = {}
     for (family, level, settings), history in zip(plan, histories, strict=True):
         wall = float(history.meta.get("wall_time_s", np.nan))
         runs.setdefault(family, []).append((level, on_grid(history), wall, settings is None))
+        kept.setdefault(family, []).append((level, history, settings is None))
 
     estimates = {}
     for family, levels in runs.items():
@@ -120,6 +122,7 @@ def convergence_study(
         budget=budget,
         notes=notes,
         findings_of=findings,
+        histories=kept,
     )
 
 

@@ -847,7 +847,7 @@ def convergence_page(plt, v: Validation):
     xlabels = {
         "modes": "Galerkin trial functions per rope n",
         "segment_length": "chain segment length dx [m]",
-        "time_step": "chain time step h [ms]",
+        "time_step": "time step h of the Galerkin model and the chain [ms]",
     }
     scale = {"modes": 1.0, "segment_length": 1.0, "time_step": 1e3}
     from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter, ScalarFormatter
