@@ -118,9 +118,10 @@ def validate_scenario(
     for key in allow:
         if not any(allowed(d.key, (key,)) for d in accepted):
             raise HoistError(f"--allow-different {key}: no stored result of this run differs there")
-    refuse_same_data(results, sources)
     if reference is not None:
         check_stored(REFERENCE, reference, scenario, sources.get(REFERENCE))
+    given = {**results, REFERENCE: reference} if reference is not None else dict(results)
+    refuse_same_data(given, sources, given)
     for text in perturb:
         model = text.partition(":")[0]
         if model in results:
@@ -145,6 +146,7 @@ def validate_scenario(
             as_specified,
             sides,
             reference,
+            sources,
         )
     except interrupt.Interrupted as stop:
         stop.histories = results  # what finished, for the caller to keep
@@ -165,6 +167,7 @@ def _run_and_compare(
     as_specified,
     sides=MODELS,
     reference=None,
+    sources=None,
 ) -> Validation:
     """The runs, the comparisons and the study of :func:`validate_scenario`; ``results``
     (the stored results) is filled as the runs finish."""
@@ -177,9 +180,12 @@ def _run_and_compare(
             # a stored file is bad input; a run that produced them failed (a case error)
             error = HoistError if model in stored else SimulationError
             raise error(f"the {model} result contains non-finite values")
-    pairs = {}
     if reference is not None:
         results[REFERENCE] = reference
+    # a side read from a file against a run: known to be the same data only now
+    refuse_same_data(results, sources or {}, (*stored, REFERENCE))
+    pairs = {}
+    if reference is not None:
         for model, pair in REFERENCE_PAIR_OF.items():
             if model in results:
                 pairs[pair] = compare_pair(reference, results[model], scenario, (REFERENCE, model))

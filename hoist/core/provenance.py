@@ -8,26 +8,24 @@ agrees with the scenario the run would get on every key the result depends on
 time and the model's own settings; an input file (a drive log, an excitation or actuator
 table) by its content, its SHA-256 recorded beside its path (``file_sha256``), so an
 edited file is not trusted by its unchanged name. Results brought in from other tools carry the
-provenance of their import instead (``meta["provenance"]["kind"] == "import"``) and
-are checked by :func:`check_imported`.
+record of their import instead (``meta["provenance"]``, kind ``"import"``: the source
+file read and its SHA-256, the mapping and the scenario it was made for) and are checked
+by :func:`check_imported`. That the data are those the record was written with is
+checked when a result file is read (:meth:`hoist.core.results.TimeHistory.load`).
 """
 
 from __future__ import annotations
 
-import hashlib
 import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
-from hoist.core.channels import CHANNEL_INFO
 from hoist.core.errors import HoistError
 from hoist.core.models import MODEL_INFO
+from hoist.core.results import file_sha256
 
 if TYPE_CHECKING:
-    from hoist.core.results import TimeHistory
     from hoist.core.scenario import Scenario
 
 #: the key of a result's metadata holding the scenario its run was given
@@ -39,6 +37,10 @@ RECORD = "run_scenario"
 NOT_COMPARED = ("name", "description", "output", "validate", "validity", "criteria")
 #: the provenance kind of a result imported from another tool (``hoist import``)
 IMPORTED = "import"
+#: what the record of an import holds beside its kind: the source file's name, absolute
+#: path and SHA-256, the mapping as given (None: a result file taken as it is) and the
+#: run record of the scenario it was made for (None: made for none)
+IMPORT_RECORD = ("source", "source_file", "source_sha256", "mapping", "scenario")
 
 
 def run_record(scenario: Scenario) -> dict[str, Any]:
@@ -63,15 +65,6 @@ def _digest_files(value: Any) -> None:
             _digest_files(item)
         if isinstance(value.get("file"), str):
             value["file_sha256"] = file_sha256(Path(value["file"]))
-
-
-def file_sha256(path: Path) -> str:
-    """SHA-256 of a file, read in chunks (result files reach gigabytes)."""
-    digest = hashlib.sha256()
-    with path.open("rb") as fh:
-        for chunk in iter(lambda: fh.read(1 << 16), b""):
-            digest.update(chunk)
-    return digest.hexdigest()
 
 
 def flat(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
@@ -130,17 +123,21 @@ def shown(value: Any) -> str:
     return "(not set)" if value is None else repr(value)
 
 
-def differences(record: dict[str, Any], scenario: Scenario, section: str, model: str):
+def differences(record: dict[str, Any], scenario: Scenario, section: str | None, model: str):
     """Where the run of ``record`` differs from ``scenario`` on the keys a ``model``
     result (its settings in ``section``) depends on, as :class:`Difference` items: all
-    but :data:`NOT_COMPARED` and the other models' sections."""
+    but :data:`NOT_COMPARED` and the other models' sections.
+
+    ``section`` None is an import's scenario: every model's section is skipped, and
+    ``output.t_end`` too (what an import covers is checked on its samples).
+    """
     have, want = flat(record), flat(run_record(scenario))
     others = tuple(m.section for m in MODEL_INFO.values() if m.section != section)
     skipped = (*NOT_COMPARED, *others)
     keys = sorted(
         k
         for k in have.keys() | want.keys()
-        if k == "output.t_end" or not any(_under(k, p) for p in skipped)
+        if (k == "output.t_end" and section is not None) or not any(_under(k, p) for p in skipped)
     )
     return [
         Difference(model, k, have.get(k), want.get(k))
@@ -155,19 +152,76 @@ def is_imported(meta: dict[str, Any]) -> bool:
     return isinstance(provenance, dict) and provenance.get("kind") == IMPORTED
 
 
-def check_imported(meta: dict[str, Any], what: str) -> None:
-    """An imported result's own rule: its provenance names its source file and the
-    file's SHA-256 (what the import read), so the report can say where it came from.
+def import_record(
+    source: Path, digest: str, mapping: dict[str, Any] | None, scenario: dict[str, Any] | None
+) -> dict[str, Any]:
+    """The record of an import (``meta["provenance"]``; see :data:`IMPORT_RECORD`).
+
+    Parameters
+    ----------
+    source : Path
+        The file read.
+    digest : str
+        Its SHA-256, as read.
+    mapping : dict or None
+        The mapping as given; None for a result file taken as it is.
+    scenario : dict or None
+        The :func:`run_record` of the scenario the data were made for: the one an import
+        was given (its window, a quasi-static baseline), or a model result's own.
+    """
+    return {
+        "kind": IMPORTED,
+        "source": source.name,
+        "source_file": str(source.resolve()),
+        "source_sha256": digest,
+        "mapping": mapping,
+        "scenario": scenario,
+    }
+
+
+def check_imported(meta: dict[str, Any], what: str, scenario: Scenario) -> None:
+    """An imported result's own rule: it carries its whole import record
+    (:data:`IMPORT_RECORD`) and stands for that import only.
+
+    The source, where it still is, must be the file the import read (its SHA-256), and
+    an import made for a scenario must have been made for ``scenario``: it agrees on
+    every key but :data:`NOT_COMPARED`, the models' settings and ``output.t_end``.
 
     Raises
     ------
     HoistError
-        Naming ``what`` (the result and its file) and the missing entry.
+        Naming ``what`` (the result and its file) and the entry missing, the source
+        changed, or the first key of another scenario with both values.
     """
     provenance = meta["provenance"]
-    for entry in ("source", "source_sha256"):
-        if not provenance.get(entry):
-            raise HoistError(f"{what}: its import provenance has no '{entry}'")
+    for entry in IMPORT_RECORD:
+        empty = entry in ("source", "source_file", "source_sha256") and not provenance.get(entry)
+        if entry not in provenance or empty:
+            raise HoistError(
+                f"{what}: its import record has no '{entry}' (written by an older hoist or "
+                "by hand); import it again with 'hoist import'"
+            )
+    for entry, kind in (("mapping", dict), ("scenario", dict)):
+        if not isinstance(provenance[entry], kind | None):
+            raise HoistError(f"{what}: its import record's '{entry}' is not a table")
+    source = Path(provenance["source_file"])
+    if source.is_file() and file_sha256(source) != provenance["source_sha256"]:
+        raise HoistError(
+            f"{what}: its source '{source}' changed after the import (its SHA-256 is not "
+            "the one recorded); import it again with 'hoist import'"
+        )
+    if provenance["scenario"] is None:
+        return
+    found = differences(provenance["scenario"], scenario, None, "import")
+    if found:
+        others = ", ".join(d.key for d in found[1:])
+        more = f" (it differs also at {others})" if others else ""
+        raise HoistError(
+            f"{what}: it was imported for another scenario: {found[0].key} = "
+            f"{shown(found[0].stored)} in the import's, {shown(found[0].compared)} in this "
+            f"comparison{more}; import it again with this comparison's scenario "
+            "('hoist import --scenario')"
+        )
 
 
 def recorded_run(meta: dict[str, Any], what: str) -> dict[str, Any]:
@@ -192,15 +246,6 @@ def recorded_run(meta: dict[str, Any], what: str) -> dict[str, Any]:
             "hoist or by hand); run it again with 'hoist run'"
         )
     return record
-
-
-def data_sha256(history: TimeHistory) -> str:
-    """SHA-256 of a result's time and shared channels (float64), whatever its file format:
-    two inputs with the same value are the same data under two names."""
-    digest = hashlib.sha256()
-    for name in ("t", *CHANNEL_INFO):
-        digest.update(np.ascontiguousarray(history[name], dtype=np.float64).tobytes())
-    return digest.hexdigest()
 
 
 def allowed(key: str, allow: tuple[str, ...] | list[str]) -> bool:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import warnings
 import zipfile
 from dataclasses import dataclass, field
@@ -23,6 +24,12 @@ from hoist.core.files import atomic_paths
 REQUIRED = ("t", *CHANNEL_INFO)
 #: columns after the shared channels: the rope tension at each sheave, N
 SHEAVE_TENSION = tuple(SHEAVE_CHANNEL_INFO)
+#: memory the sampled result of one run may take, bytes: a run is refused beyond it
+#: (:func:`hoist.core.validity.check_run`) and a result file declaring more is not read
+MAX_RESULT_BYTES = 2**31
+#: the metadata entry naming the data a result's metadata belongs to (see
+#: :meth:`TimeHistory.load`)
+DATA_SHA256 = "data_sha256"
 
 
 class Progress(Protocol):
@@ -166,9 +173,9 @@ class TimeHistory:
         if self.partial and path.exists():
             path = partial_path(path)
         names = ["t", *self.channels]
-        table = np.column_stack([self[n] for n in names])
         if suffix in (".csv", ".tsv"):
             sep = "," if suffix == ".csv" else "\t"
+            table = np.column_stack([self[n] for n in names])
             # what numpy.savetxt(fmt="%.10g") writes, byte for byte, in one formatting
             # call instead of one per row (a third of the time on 16,001 rows)
             line = sep.join(["%.10g"] * len(names)) + "\n"
@@ -176,43 +183,62 @@ class TimeHistory:
             data = (sep.join(names) + "\n" + body).encode()
             # the sidecar names its table, so a pair mixed up by a kill between the two
             # renames (or by hand) is refused on reading
-            meta = {**self.meta, "data_sha256": hashlib.sha256(data).hexdigest()}
+            meta = {**self.meta, DATA_SHA256: hashlib.sha256(data).hexdigest()}
             with atomic_paths(path, sidecar_path(path)) as (tmp, tmp_meta):
                 tmp.write_bytes(data)
                 tmp_meta.write_text(json.dumps(meta, indent=2, default=str))
         else:
+            arrays = {n: np.asarray(self[n]) for n in names}
+            arrays.update({f"field:{k}": np.asarray(v) for k, v in self.fields.items()})
+            # the metadata names the arrays it was written with, as a CSV's sidecar its table
+            meta = {**self.meta, DATA_SHA256: _arrays_sha256(arrays)}
             with atomic_paths(path) as (tmp,):
                 # through a file object: given a name not ending in lower-case ".npz",
                 # numpy appends ".npz" (out.NPZ -> out.NPZ.npz)
                 with tmp.open("wb") as fh:
-                    np.savez_compressed(
-                        fh,
-                        **{n: self[n] for n in names},
-                        **{f"field:{k}": v for k, v in self.fields.items()},
-                        meta=json.dumps(self.meta, default=str),
-                    )
+                    np.savez_compressed(fh, **arrays, meta=json.dumps(meta, default=str))
         return path
 
     @classmethod
     def load(cls, path: str | Path) -> TimeHistory:
         """Read a file written by :meth:`save` (or any CSV/TSV with the required columns).
 
+        Metadata proves the data it describes: a file with metadata (an NPZ's ``meta``,
+        a CSV's sidecar) must name its data by their SHA-256 (``data_sha256``: of a CSV's
+        bytes, of an NPZ's arrays), and is refused when the data are not those it was
+        written with. Only a table without any metadata is read unproven (a stored
+        result then stands for no run: :func:`hoist.core.provenance.recorded_run`).
+
         Raises
         ------
         HoistError
-            One line naming the file: unreadable, truncated, missing columns, metadata
-            that is not a JSON object or does not belong to the table, or a time column
-            that is not strictly increasing (naming the first bad row).
+            One line naming the file: unreadable, truncated, declaring arrays larger than
+            :data:`MAX_RESULT_BYTES` or than its entries hold, missing columns, metadata
+            that is not a JSON object, names no data or other data, or a time column that
+            is not strictly increasing (naming the first bad row).
         """
         path = Path(path)
         if not path.is_file():
             raise HoistError(f"result file '{path}': not found")
         try:
-            columns, meta, fields_ = _read(path)
+            columns, meta, fields_, digest = _read(path)
         except (OSError, ValueError, IndexError, KeyError, EOFError, zipfile.BadZipFile) as exc:
             # a malformed file is bad input: say which file and why, not a traceback
             reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
             raise HoistError(f"result file '{path}': cannot be read ({reason})") from None
+        stored = meta.pop(DATA_SHA256, None)
+        if meta and stored is None:
+            raise HoistError(
+                f"result file '{path}': its metadata names no data ('{DATA_SHA256}', "
+                "written by an older hoist or by hand): write it again with 'hoist run' "
+                "or 'hoist import'"
+            )
+        if stored is not None and stored != digest:
+            raise HoistError(
+                f"result file '{path}': its metadata was written for other data (the "
+                f"'{DATA_SHA256}' it records is not that of the file's data): a result "
+                "edited after it was written proves nothing"
+            )
         # an imported reference holds the channels its mapping names, and only those
         required = ("t",) if meta.get("model") == "reference" else REQUIRED
         missing = [n for n in required if n not in columns]
@@ -236,6 +262,15 @@ class TimeHistory:
         return cls(t=t, channels=columns, meta=meta, fields=fields_)
 
 
+def file_sha256(path: Path) -> str:
+    """SHA-256 of a file, read in chunks (result files reach gigabytes)."""
+    digest = hashlib.sha256()
+    with path.open("rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 16), b""):
+            digest.update(chunk)
+    return digest.hexdigest()
+
+
 def sidecar_path(path: str | Path) -> Path:
     """The JSON metadata file beside a CSV/TSV result."""
     return Path(f"{path}.json")
@@ -250,13 +285,62 @@ def partial_path(path: str | Path) -> Path:
     return path.with_name(f"{path.stem}.partial{path.suffix}")
 
 
-def _read(path: Path) -> tuple[dict[str, np.ndarray], dict[str, Any], dict[str, np.ndarray]]:
-    """Columns, metadata and fields of a result file (see :meth:`TimeHistory.load`)."""
+def _arrays_sha256(arrays: dict[str, np.ndarray]) -> str:
+    """SHA-256 of named arrays: names, dtypes, shapes and values, in the order of the names
+    (an NPZ's members may be listed in any order)."""
+    digest = hashlib.sha256()
+    for name in sorted(arrays):
+        array = np.asarray(arrays[name])
+        digest.update(f"{name}\0{array.dtype.str}\0{array.shape}\0".encode())
+        digest.update(array.tobytes())
+    return digest.hexdigest()
+
+
+def _check_declared(archive: zipfile.ZipFile) -> None:
+    """Refuse an NPZ whose entries declare more than :data:`MAX_RESULT_BYTES`, or an array
+    larger than its entry holds, before numpy allocates any of it (a zip bomb).
+
+    Raises
+    ------
+    ValueError
+        Naming the array and the sizes.
+    """
+    entries = archive.infolist()
+    total = sum(e.file_size for e in entries)
+    if total > MAX_RESULT_BYTES:
+        raise ValueError(
+            f"its arrays declare {total / 2**20:.4g} MiB; a result holds at most "
+            f"{MAX_RESULT_BYTES / 2**20:g} MiB"
+        )
+    for entry in entries:
+        with archive.open(entry) as member:
+            version = np.lib.format.read_magic(member)
+            if version == (1, 0):
+                shape, _, dtype = np.lib.format.read_array_header_1_0(member)
+            elif version == (2, 0):
+                shape, _, dtype = np.lib.format.read_array_header_2_0(member)
+            else:
+                raise ValueError(f"array '{entry.filename}': .npy version {version} not read")
+        declared = math.prod(shape) * dtype.itemsize
+        if declared > entry.file_size:
+            raise ValueError(
+                f"array '{entry.filename}' declares shape {shape} ({declared} bytes) but its "
+                f"entry holds {entry.file_size} bytes"
+            )
+
+
+def _read(
+    path: Path,
+) -> tuple[dict[str, np.ndarray], dict[str, Any], dict[str, np.ndarray], str]:
+    """Columns, metadata, fields and the SHA-256 of the data of a result file (see
+    :meth:`TimeHistory.load`): of a CSV's bytes, of an NPZ's arrays."""
     suffix = path.suffix.lower()
     if suffix == ".npz":
         if not zipfile.is_zipfile(path):
             # np.load would try it as a pickle and say so
             raise ValueError("not an NPZ file (an NPZ is a zip archive of arrays)")
+        with zipfile.ZipFile(path) as archive:
+            _check_declared(archive)
         with np.load(path, allow_pickle=False) as data:
             meta = json.loads(str(data["meta"])) if "meta" in data else {}
             if not isinstance(meta, dict):
@@ -264,7 +348,7 @@ def _read(path: Path) -> tuple[dict[str, np.ndarray], dict[str, Any], dict[str, 
             arrays = {k: data[k] for k in data.files if k != "meta"}
         fields_ = {k[6:]: v for k, v in arrays.items() if k.startswith("field:")}
         columns = {k: v for k, v in arrays.items() if not k.startswith("field:")}
-        return columns, meta, fields_
+        return columns, meta, fields_, _arrays_sha256(arrays)
     if suffix not in (".csv", ".tsv"):
         raise HoistError(f"result file '{path}': must end in .csv, .tsv or .npz")
     sep = "," if suffix == ".csv" else "\t"
@@ -281,7 +365,5 @@ def _read(path: Path) -> tuple[dict[str, np.ndarray], dict[str, Any], dict[str, 
     meta = json.loads(sidecar.read_text()) if sidecar.is_file() else {}
     if not isinstance(meta, dict):
         raise ValueError(f"its metadata {sidecar.name} is not a JSON object")
-    stored = meta.pop("data_sha256", None)
-    if stored is not None and stored != hashlib.sha256(path.read_bytes()).hexdigest():
-        raise ValueError(f"its metadata {sidecar.name} was written for another table")
-    return {n: data[:, i] for i, n in enumerate(names)}, meta, {}
+    columns = {n: data[:, i] for i, n in enumerate(names)}
+    return columns, meta, {}, file_sha256(path)

@@ -14,14 +14,12 @@ import numpy as np
 from hoist.core.criteria import rope_safety
 from hoist.core.errors import ScenarioError
 from hoist.core.motion import read_table
-from hoist.core.results import TimeHistory
+from hoist.core.results import MAX_RESULT_BYTES, TimeHistory
 from hoist.core.scenario import Scenario
 
 #: integrator steps a run may take: beyond it a Galerkin run takes tens of minutes and a
 #: lumped chain of 1000 segments days (step costs: docs/performance.md)
 MAX_STEPS = 100_000_000
-#: memory the sampled result of one run may take, bytes
-MAX_RESULT_BYTES = 2**31
 #: columns of a result (the shared channels, sheave tensions and model extras)
 _COLUMNS = 16
 

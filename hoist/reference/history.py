@@ -15,8 +15,8 @@ import numpy as np
 
 from hoist.core.channels import COMPARED_CHANNEL_INFO, COMPARED_CHANNELS
 from hoist.core.errors import MappingError
-from hoist.core.provenance import IMPORTED, file_sha256
-from hoist.core.results import TimeHistory
+from hoist.core.provenance import RECORD, import_record, run_record
+from hoist.core.results import TimeHistory, file_sha256
 from hoist.reference.columns import Request
 from hoist.reference.mapping import ChannelMap, Mapping, load_mapping
 from hoist.reference.units import to_si
@@ -97,6 +97,16 @@ def _quasi_static(scenario, t: np.ndarray) -> dict[str, np.ndarray]:
     return depth
 
 
+def _finite(x: np.ndarray, key: str, step: str, keep: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """``x`` if every value is finite, else the error naming ``key`` and the first row."""
+    bad = np.flatnonzero(~np.isfinite(x))
+    if bad.size:
+        raise _row_error(
+            key, f"not finite after {step} (a float holds up to 1.8e308)", int(keep[bad[0]]), t
+        )
+    return x
+
+
 def _channel(
     c: ChannelMap, column, keep: np.ndarray, t: np.ndarray, scenario
 ) -> tuple[np.ndarray, str]:
@@ -107,20 +117,25 @@ def _channel(
         raise _row_error(f"{key}.column", "NaN", int(keep[nan[0]]), t)
     info = COMPARED_CHANNEL_INFO[c.channel]
     unit = c.unit or column.unit or info.unit
-    x = to_si(values, unit, info.unit, f"{key}.unit", f"channel {c.channel}")
-    x = x * c.scale + c.offset
-    if c.baseline == "initial":
-        x = x - x[0]
-    elif c.baseline == "quasi-static":
-        if scenario is None:
-            raise MappingError(
-                f"{key}.baseline",
-                '"quasi-static" needs the scenario (hoist.load_reference(mapping, scenario), '
-                "hoist import --scenario)",
-            )
-        rest = _quasi_static(scenario, t[keep])[c.channel]
-        x = x - rest
-        x = x - x[0]
+    # an overflow is refused below by key, not printed as a RuntimeWarning
+    with np.errstate(over="ignore", invalid="ignore"):
+        x = to_si(values, unit, info.unit, f"{key}.unit", f"channel {c.channel}")
+        x = _finite(x, f"{key}.unit", "the unit conversion", keep, t)
+        x = _finite(x * c.scale, f"{key}.scale", "the scale", keep, t)
+        x = _finite(x + c.offset, f"{key}.offset", "the offset", keep, t)
+        if c.baseline == "initial":
+            x = x - x[0]
+        elif c.baseline == "quasi-static":
+            if scenario is None:
+                raise MappingError(
+                    f"{key}.baseline",
+                    '"quasi-static" needs the scenario (hoist.load_reference(mapping, '
+                    "scenario), hoist import --scenario)",
+                )
+            rest = _quasi_static(scenario, t[keep])[c.channel]
+            x = x - rest
+            x = x - x[0]
+        x = _finite(x, f"{key}.baseline", "the baseline", keep, t)
     return x, unit
 
 
@@ -187,9 +202,10 @@ def _load(mapping: Mapping, scenario) -> TimeHistory:
         "source": ref.file.name,
         "source_sha256": digest,
         # what hoist.core.provenance checks of an imported result
-        "provenance": {"kind": IMPORTED, "source": ref.file.name, "source_sha256": digest},
+        "provenance": import_record(
+            ref.file, digest, mapping.given, None if scenario is None else run_record(scenario)
+        ),
         "format": fmt.name,
-        "mapping": mapping.given,
         "mapping_file": str(mapping.source.resolve()) if mapping.source else None,
         "units": units,
         "rows_read": rows,
@@ -222,7 +238,8 @@ def as_reference(spec: TimeHistory | Mapping | str | Path, scenario=None) -> Tim
         history.meta.update(model="reference", name=path.stem, source=path.name)
         history.meta.update(
             source_sha256=digest,
-            provenance={"kind": IMPORTED, "source": path.name, "source_sha256": digest},
+            # a model's result stands for the scenario its run records
+            provenance=import_record(path, digest, None, history.meta.get(RECORD)),
         )
         history.meta.setdefault("notes", [])
         if source_model is not None:

@@ -1,5 +1,6 @@
 """hoist.core.results: TimeHistory files."""
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -232,15 +233,16 @@ def test_time_column_must_increase(tmp_path, edit, message):
 def test_sidecar_must_be_an_object_of_this_table(tmp_path):
     path = sample().save(tmp_path / "r.csv")
     sidecar = Path(f"{path}.json")
+    own = json.loads(sidecar.read_text())
     other = sample()
     other.channels["u1"] = other.channels["u1"] + 1.0
     other.save(tmp_path / "o.csv")
     sidecar.write_text(Path(f"{tmp_path / 'o.csv'}.json").read_text())
-    with pytest.raises(HoistError, match="written for another table"):
+    with pytest.raises(HoistError, match="written for other data"):
         TimeHistory.load(path)
     sidecar.write_text("[1, 2]")
     with pytest.raises(HoistError, match="not a JSON object"):
         TimeHistory.load(path)
-    sidecar.write_text('{"partial": "false"}')
+    sidecar.write_text(json.dumps({**own, "partial": "false"}))
     with pytest.raises(HoistError, match="'partial' must be true or false"):
         TimeHistory.load(path)

@@ -11,10 +11,11 @@ import json
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from hoist.cli import main
-from hoist.core.provenance import RECORD, data_sha256, differences, run_record
+from hoist.core.provenance import RECORD, differences, import_record, run_record
 from hoist.core.results import TimeHistory, sidecar_path
 from hoist.core.scenario import load_scenario
 
@@ -168,8 +169,8 @@ def test_imported_results_are_checked_by_their_provenance(runs, chain, capsys):
     history.meta.update(name="Adams chain", provenance={"kind": "import", "source": "a.res"})
     history.save(runs / "imported.csv")
     assert validate(runs, runs / "g.csv", runs / "imported.csv") == 2
-    assert "provenance has no 'source_sha256'" in one_line(capsys.readouterr().err)
-    history.meta["provenance"]["source_sha256"] = "0" * 64
+    assert "import record has no 'source_file'" in one_line(capsys.readouterr().err)
+    history.meta["provenance"] = import_record(runs / "a.res", "0" * 64, {}, None)
     history.save(runs / "imported.csv")
     validate(runs, runs / "g.csv", runs / "imported.csv")
     assert "Adams chain, imported from a.res (stored imported.csv)" in capsys.readouterr().out
@@ -192,8 +193,159 @@ def test_a_text_file_named_npz_is_not_called_a_pickle(runs, capsys):
     assert "not an NPZ file" in line and "pickle" not in line
 
 
-def test_the_data_hash_ignores_the_file_format(runs):
+def test_the_same_data_ignores_the_file_format(runs):
     """A CSV and the NPZ of the same loaded data are the same data under two names."""
+    from hoist.validate.stored import same_data
+
     history = TimeHistory.load(runs / "g.csv")
     again = TimeHistory.load(history.save(runs / "g-again.npz"))
-    assert data_sha256(again) == data_sha256(history)
+    assert same_data(again, history) and same_data(history, again)
+
+
+# --- issue 28: a result proves itself whatever its format and kind -------------------
+
+
+@pytest.fixture(scope="module")
+def near(runs) -> Path:
+    """near.csv: a stored chain run that agrees with g.csv to 1e-6 (the Galerkin run's
+    data scaled, its record that of the scenario), and paper.csv: the Galerkin run of
+    the paper's basis, other data under the same scenario."""
+    history = TimeHistory.load(runs / "g.csv")
+    history.channels = {name: values * (1 + 1e-6) for name, values in history.channels.items()}
+    history.meta.update(model="lumped", **{RECORD: run_record(load_scenario(runs / "s.toml"))})
+    history.save(runs / "near.csv")
+    paper = ["run", "galerkin", str(runs / "s.toml"), "--basis", "paper"]
+    assert main([*paper, "--out", str(runs / "paper.csv")]) == 0
+    return runs / "near.csv"
+
+
+def test_an_npz_edited_in_place_is_refused_by_its_data_hash(runs, near, capsys):
+    """The chain's NPZ with another run's arrays put in and its metadata kept was
+    accepted as the chain (exit 0)."""
+    npz = TimeHistory.load(near).save(runs / "near.npz")
+    assert validate(runs, runs / "g.csv", npz) == 0  # as written, it is accepted
+    with np.load(npz) as data:
+        meta = str(data["meta"])
+    other = TimeHistory.load(runs / "paper.csv")
+    arrays = {name: other[name] for name in ("t", *other.channels)}
+    np.savez_compressed(runs / "edited.npz", **arrays, meta=meta)
+    capsys.readouterr()
+    assert validate(runs, runs / "g.csv", runs / "edited.npz") == 2
+    assert "edited.npz': its metadata was written for other data" in one_line(
+        capsys.readouterr().err
+    )
+
+
+IMPORT_ONLY = {"provenance": {"kind": "import", "source": "a.res"}}
+
+
+@pytest.mark.parametrize(
+    ("sidecar", "message"),
+    [
+        (lambda chain, own: chain, "its metadata names no data ('data_sha256'"),
+        (lambda chain, own: IMPORT_ONLY, "its metadata names no data"),
+        (lambda chain, own: {**IMPORT_ONLY, "data_sha256": own}, "its metadata names no model"),
+        (
+            lambda chain, own: {**IMPORT_ONLY, "data_sha256": own, "model": "lumped"},
+            "its import record has no 'source_file'",
+        ),
+    ],
+    ids=["hash-removed", "import-only", "import-no-model", "import-no-record"],
+)
+def test_a_sidecar_without_its_full_record_is_refused(runs, near, capsys, sidecar, message):
+    """Another run's table under the chain's sidecar with its data_sha256 removed was
+    accepted as the chain; a sidecar that only said it was an import skipped every
+    check."""
+    table = runs / "any.csv"
+    shutil.copy(runs / "paper.csv", table)
+    chain = json.loads(sidecar_path(near).read_text())
+    del chain["data_sha256"]
+    own = json.loads(sidecar_path(runs / "paper.csv").read_text())["data_sha256"]
+    sidecar_path(table).write_text(json.dumps(sidecar(chain, own)))
+    assert validate(runs, runs / "g.csv", table) == 2
+    assert message in one_line(capsys.readouterr().err)
+
+
+@pytest.mark.parametrize("through", ["result", "mapping"])
+def test_a_reference_holding_the_galerkin_runs_own_data_is_refused(runs, capsys, through):
+    """`--reference g.csv` (or a mapping reading it) beside the Galerkin run of the same
+    settings passed as a comparison with itself."""
+    reference = runs / "g.csv"
+    if through == "mapping":
+        reference = runs / "g-map.toml"
+        channels = "".join(
+            f'[[reference.channel]]\nchannel = "{c}"\ncolumn = "{c}"\n' for c in ("u1", "T1")
+        )
+        reference.write_text(f'[reference]\nfile = "g.csv"\ntime = {{ column = "t" }}\n{channels}')
+    args = ["--reference", str(reference), "--models", "galerkin,reference"]
+    code = main(["validate", str(runs / "s.toml"), "--no-report", "--out", str(runs / "o"), *args])
+    assert code == 2
+    line = one_line(capsys.readouterr().err)
+    assert f"reference result '{reference}' holds the same data as the galerkin run" in line
+
+
+def test_stored_results_are_judged_by_the_comparisons_validity(runs, near, capsys):
+    """Results stored under a lenient [validity] passed under a strict one whose own
+    runs FAIL: the stored results' warnings are this comparison's."""
+    assert validate(runs, runs / "g.csv", near) == 0
+    assert "warning" not in capsys.readouterr().err
+    strict = load_scenario(runs / "s.toml").replace("validity", max_strain=1e-4)
+    (runs / "strict.toml").write_text(strict.to_toml())
+    code = main(
+        [
+            "validate",
+            str(runs / "strict.toml"),
+            *("--galerkin", str(runs / "g.csv"), "--lumped", str(near)),
+            *("--no-report", "--out", str(runs / "o")),
+        ]
+    )
+    err = capsys.readouterr().err
+    assert code == 1
+    assert "warning: galerkin: T1 reaches" in err and "above the limit 0.0001" in err
+    assert "warning: lumped: T1 reaches" in err and "FAIL: a model left its validity" in err
+
+
+def test_an_npz_zip_bomb_is_refused_before_reading(runs, capsys, monkeypatch):
+    """A 1 MB NPZ zip bomb as --lumped took 1.1 GB. An entry declaring more than it holds
+    (here 16 GiB in 200 bytes) and entries inflating past the limit (here lowered to
+    1 MiB, as the real 2 GiB would take seconds to write) are refused unread."""
+    import io
+    import zipfile
+
+    header = io.BytesIO()
+    np.lib.format.write_array_header_1_0(
+        header, {"descr": "<f8", "fortran_order": False, "shape": (2**31,)}
+    )
+    with zipfile.ZipFile(runs / "lying.npz", "w") as archive:
+        archive.writestr("t.npy", header.getvalue() + bytes(64))
+    assert validate(runs, runs / "g.csv", runs / "lying.npz") == 2
+    line = one_line(capsys.readouterr().err)
+    assert "array 't.npy' declares shape (2147483648,) (17179869184 bytes) but its entry" in line
+    from hoist.core import results
+
+    monkeypatch.setattr(results, "MAX_RESULT_BYTES", 2**20)
+    np.savez_compressed(runs / "bomb.npz", t=np.zeros(2**18))
+    assert (runs / "bomb.npz").stat().st_size < 10_000
+    assert validate(runs, runs / "g.csv", runs / "bomb.npz") == 2
+    line = one_line(capsys.readouterr().err)
+    assert (
+        "bomb.npz': cannot be read (its arrays declare 2 MiB; a result holds at most 1 MiB)" in line
+    )
+
+
+def test_a_stored_run_is_held_to_the_comparisons_nyquist_rule(runs, near, capsys):
+    """What the comparison refuses before its own runs, it refuses of a stored run."""
+    fussy = load_scenario(runs / "s.toml").replace("validity", nyquist_fraction=0.001)
+    (runs / "fussy.toml").write_text(fussy.to_toml())
+    code = main(
+        [
+            "validate",
+            str(runs / "fussy.toml"),
+            *("--galerkin", str(runs / "g.csv"), "--lumped", str(near)),
+            *("--no-report", "--out", str(runs / "o")),
+        ]
+    )
+    assert code == 2
+    line = one_line(capsys.readouterr().err)
+    assert "'excitation[0].frequency': 0.5 Hz is above 0.1 Hz" in line
+    assert "galerkin.time_step = 0.005 s" in line

@@ -41,7 +41,10 @@ def test_import_writes_the_project_format_with_provenance(example, tmp_path, cap
     history = TimeHistory.load(out)
     assert list(history.channels) == ["u1", "u2", "ac", "T1", "T2"]
     meta = json.loads((tmp_path / "adams.csv.json").read_text())
-    assert meta["mapping"]["reference"]["file"] == "adams.res"
+    record = meta["provenance"]
+    assert record["mapping"]["reference"]["file"] == "adams.res"
+    assert record["source_file"] == str((example / "adams.res").resolve())
+    assert record["scenario"]["motion"]["travel"] == 192.0  # the scenario it was made for
     assert meta["units"]["u1"] == "mm" and meta["rows_dropped"] == 100
 
 
@@ -173,3 +176,66 @@ def test_cross_validate_takes_a_reference(example):
     assert list(check.comparisons) == ["reference-lumped"]
     assert check.comparisons["reference-lumped"].value("T1", "correlation") == pytest.approx(1.0)
     assert np.isfinite(check.comparison.value("u1", "rel_l2")) and check.passed
+
+
+# --- issue 28: an import stands for what it read, and for its scenario only -----------
+
+
+def refuse_runs(monkeypatch):
+    from hoist.core.models import Model
+
+    def no_run(self, scenario, label=""):
+        raise AssertionError("a model ran before the reference was checked")
+
+    monkeypatch.setattr(Model, "run", no_run)
+
+
+def imported(example, tmp_path) -> Path:
+    """adams.csv: the example imported for its own scenario (a quasi-static baseline)."""
+    out = tmp_path / "adams.csv"
+    scenario = str(example / "short-shaft.toml")
+    assert (
+        main(["import", str(example / "adams-map.toml"), "--out", str(out), "--scenario", scenario])
+        == 0
+    )
+    return out
+
+
+def validate_reference(scenario: Path, reference: Path, tmp_path) -> int:
+    args = ["--reference", str(reference), "--models", "galerkin,reference", "--no-report"]
+    return main(["validate", str(scenario), *args, "--out", str(tmp_path / "r")])
+
+
+def test_an_import_for_another_scenario_is_refused(example, tmp_path, monkeypatch, capsys):
+    """An import made with baseline = "quasi-static" under --scenario other.toml was
+    accepted against another scenario: the import recorded no scenario."""
+    out = imported(example, tmp_path)
+    refuse_runs(monkeypatch)
+    heavier = (example / "short-shaft.toml").read_text().replace("66500.0", "70000.0")
+    (example / "heavier.toml").write_text(heavier)
+    capsys.readouterr()
+    assert validate_reference(example / "heavier.toml", out, tmp_path) == 2
+    err = capsys.readouterr().err.strip()
+    assert "the stored reference result" in err and "\n" not in err
+    assert "imported for another scenario: conveyance.mass = 66500.0 in the import's, " in err
+    assert "70000.0 in this comparison" in err and "hoist import --scenario" in err
+
+
+def test_a_source_changed_after_its_import_is_refused(example, tmp_path, monkeypatch, capsys):
+    out = imported(example, tmp_path)
+    refuse_runs(monkeypatch)
+    with (example / "adams.res").open("a") as fh:
+        fh.write("<!-- edited -->\n")
+    capsys.readouterr()
+    assert validate_reference(example / "short-shaft.toml", out, tmp_path) == 2
+    err = capsys.readouterr().err.strip()
+    assert f"its source '{(example / 'adams.res').resolve()}' changed after the import" in err
+
+
+def test_an_excitation_table_in_a_mapping_is_an_unknown_key(example, capsys):
+    """Item 9 of issue 28 said an [[excitation]] table with an unknown key was accepted:
+    in a mapping (and in a scenario: tests/core/test_core_hoist_inputs.py) it is refused."""
+    mapping = example / "adams-map.toml"
+    mapping.write_text(mapping.read_text() + '\n[[excitation]]\nkind = "none"\ncolour = 1\n')
+    assert main(["import", str(mapping), "--out", str(example / "x.csv")]) == 2
+    assert f"{mapping}: key 'excitation': unknown key" in capsys.readouterr().err

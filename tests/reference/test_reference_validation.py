@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import csv
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from hoist.core.errors import HoistError, ScenarioError
-from hoist.core.provenance import IMPORTED, RECORD, run_record
+from hoist.core.provenance import RECORD, import_record, run_record
 from hoist.core.results import TimeHistory
 from hoist.core.scenario import Gate, load_scenario
 from hoist.validate.metrics import rigid_body_part
@@ -48,7 +49,7 @@ def _history(scenario, model, gain=1.0, channels=None):
     kept = {k: v for k, v in every.items() if channels is None or k in channels}
     meta = {"model": model, "wall_time_s": 1.0, RECORD: run_record(scenario)}
     if model == "reference":
-        provenance = {"kind": IMPORTED, "source": "run.res", "source_sha256": "0" * 64}
+        provenance = import_record(Path("run.res"), "0" * 64, {}, None)
         meta = {"model": model, "provenance": provenance}
         meta.update(name="Adams", source="run.res", uncertainty={}, notes=["a note"])
     return TimeHistory(t, kept, meta)
