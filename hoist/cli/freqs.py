@@ -13,12 +13,16 @@ def cmd_freqs(args) -> int:
     """Handler of ``hoist freqs``."""
     from hoist.galerkin import natural_frequencies
 
-    if args.count < 1:
-        raise HoistError(f"--count: must be at least 1 (got {args.count})")
     scenario = apply(load_scenario(args.scenario), "galerkin", modes=args.modes, basis=args.basis)
-    freqs = natural_frequencies(scenario, args.length)
-    count = args.count
     basis, modes = scenario.galerkin.basis, scenario.galerkin.modes
+    # each rope has one frequency per trial function: more are not computed
+    count = min(5, modes) if args.count is None else args.count
+    if not 1 <= count <= modes:
+        raise HoistError(
+            f"--count: from 1 to {modes}, the trial functions per rope (galerkin.modes; "
+            f"--modes raises it), got {count}"
+        )
+    freqs = natural_frequencies(scenario, args.length)
     if args.json:
         print(
             json.dumps(
@@ -34,7 +38,7 @@ def cmd_freqs(args) -> int:
         return EXIT_OK
     print(f"frozen length {freqs.length:g} m, {scenario.name}; {basis} basis, n = {modes} per rope")
     print(f"{'k':>3} {'coupled Hz':>14} {'rope 1 Hz':>14} {'rope 2 Hz':>14}")
-    for k in range(min(count, len(freqs.rope_hz[0]))):
+    for k in range(count):
         print(
             f"{k + 1:>3} {freqs.coupled_hz[k]:14.6g} "
             f"{freqs.rope_hz[0][k]:14.6g} {freqs.rope_hz[1][k]:14.6g}"
@@ -56,6 +60,11 @@ def register(commands) -> None:
     freqs.add_argument("--length", type=float, required=True, metavar="L", help="rope length, m")
     freqs.add_argument("--modes", type=int, metavar="N", help="trial functions per rope")
     freqs.add_argument("--basis", choices=("paper", "enriched"), help="trial functions")
-    freqs.add_argument("--count", type=int, default=5, metavar="K", help="how many (default 5)")
+    freqs.add_argument(
+        "--count",
+        type=int,
+        metavar="K",
+        help="how many, at most the trial functions per rope (default 5, or all if fewer)",
+    )
     freqs.add_argument("--json", action="store_true", help="print JSON")
     freqs.set_defaults(func=cmd_freqs, prints_result=True)

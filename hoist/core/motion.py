@@ -586,6 +586,10 @@ class WeightedSum:
 #: fewest rows of an excitation or actuator table: through two a natural spline is a
 #: straight line, whose rate jumps at both ends, not a signal
 MIN_TABLE_ROWS = 3
+#: most rows of a table (a drive log of 1000 s at 1 kHz), and most bytes of its file,
+#: checked before it is parsed: a spline through more takes minutes and gigabytes
+MAX_TABLE_ROWS = 1_000_000
+MAX_TABLE_BYTES = 64 * 2**20
 _ROW_WORDS = {2: "two", 3: "three"}
 
 
@@ -614,21 +618,38 @@ def read_table(
     Raises
     ------
     ValueError
-        If the file cannot be read or parsed, has fewer than ``min_rows`` rows, a row
-        with another number of cells (named by its line), holds a non-finite value or t
-        is not strictly increasing. The message names the line.
+        If the file cannot be read or parsed, is larger than :data:`MAX_TABLE_BYTES` or
+        :data:`MAX_TABLE_ROWS`, has fewer than ``min_rows`` rows, a row with another
+        number of cells or both separators (a decimal comma), holds a non-finite value or
+        t is not strictly increasing. The message names the line.
     """
     allowed = (columns,) if isinstance(columns, int) else tuple(columns)
     try:
+        size = path.stat().st_size
+        if size > MAX_TABLE_BYTES:
+            raise ValueError(
+                f"{path} is {size / 2**20:.3g} MiB; a table may have at most "
+                f"{MAX_TABLE_BYTES / 2**20:g} MiB ({MAX_TABLE_ROWS:,} rows): thin it"
+            )
         text = path.read_text(encoding="utf-8").splitlines()
     except (OSError, UnicodeDecodeError) as exc:
         reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
         raise ValueError(f"cannot read {path}: {reason}") from None
     rows = [
-        (number, line.replace(";", ",").split(","))
+        (number, line)
         for number, line in enumerate(text, start=1)
         if line.strip() and not line.lstrip().startswith("#")
     ]
+    if len(rows) > MAX_TABLE_ROWS + 1:  # and a header
+        raise ValueError(f"{path} has {len(rows):,} rows; at most {MAX_TABLE_ROWS:,}: thin it")
+    for number, line in rows:
+        if ";" in line and "," in line:
+            # "0,5;100" would read as the three cells 0, 5, 100
+            raise ValueError(
+                f"{path} line {number}: both ';' and ',': a decimal comma? Write numbers "
+                "with a decimal point (0.5), cells separated by ',' or ';'"
+            )
+    rows = [(number, line.replace(";", ",").split(",")) for number, line in rows]
     try:
         float(rows[0][1][0])
     except (ValueError, IndexError):

@@ -44,7 +44,8 @@ def read(path: Path, requests: list[Request]) -> list[Column]:
     ------
     MappingError
         For an unknown column (with the closest names), a file that is not Adams XML
-        results, a DTD or entity declaration, or a step shorter than a requested id.
+        results, a DTD or entity declaration, a component id below 1, or a step shorter
+        than a requested id.
     """
     components: dict[str, tuple[int, str | None]] = {}
     entity: list[str] = []
@@ -63,6 +64,13 @@ def read(path: Path, requests: list[Request]) -> list[Column]:
                 continue
             if tag == "Component":
                 position = int(elem.get("id")) - 1
+                if position < 0:
+                    # numpy would read a step vector from its end
+                    raise bad_file(
+                        path,
+                        f"Adams results (component '{elem.get('name')}' has id "
+                        f"{elem.get('id')}; ids are 1-based)",
+                    )
                 unit = elem.get("unitsValue")
                 for name in entity:
                     components.setdefault(f"{name}.{elem.get('name')}", (position, unit))

@@ -3,12 +3,18 @@
 from __future__ import annotations
 
 import difflib
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
 
 from hoist.core.errors import MappingError
+
+#: most values one variable of a foreign file may hold, checked on the shape it declares
+#: before it is read: 2**25 float64 values are 256 MiB, twice the samples of a column of
+#: the largest result a run may write (hoist.core.results.MAX_RESULT_BYTES, 16 columns)
+MAX_VALUES = 2**25
 
 
 @dataclass(frozen=True)
@@ -49,6 +55,23 @@ class Column:
 
     values: np.ndarray
     unit: str | None = None
+
+
+def check_declared(request: Request, shape: tuple[int, ...]) -> None:
+    """Refuse a variable whose declared ``shape`` holds more than :data:`MAX_VALUES`.
+
+    Raises
+    ------
+    MappingError
+        Naming the request's key, the shape and the limit.
+    """
+    values = math.prod(shape)
+    if values > MAX_VALUES:
+        raise MappingError(
+            request.key,
+            f"'{request.column}' declares {' x '.join(map(str, shape))} = {values:,} values; "
+            f"at most {MAX_VALUES:,} are read",
+        )
 
 
 def unknown_column(request: Request, names: Iterable[str], what: str = "column") -> MappingError:

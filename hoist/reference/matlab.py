@@ -4,20 +4,27 @@
 A vector is a column as it is; a 2-D array needs ``index``, the 0-based column. v7.3
 files store arrays column-major, so an N x 2 MATLAB matrix is a 2 x N HDF5 dataset:
 it is transposed back here. Only numeric arrays are read: nothing is unpickled or
-executed (MATLAB objects, cells and strings are refused as not numeric).
+executed (MATLAB objects, cells and strings are refused as not numeric). A file is read
+only from itself: an HDF5 link (external or soft), external storage, a virtual dataset or
+a filter outside HDF5's own (a plugin library) is refused, and so is a variable whose
+declared shape exceeds :data:`~hoist.reference.columns.MAX_VALUES`, before it is read.
 """
 
 from __future__ import annotations
 
+import struct
 from pathlib import Path
 
 import numpy as np
 
 from hoist.core.errors import MappingError
-from hoist.reference.columns import Column, Request, bad_file, unknown_column
+from hoist.reference.columns import Column, Request, bad_file, check_declared, unknown_column
 
 #: what starts the HDF5 part of a v7.3 file, after MATLAB's 512-byte user block
 _HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+#: HDF5's own filters (deflate, shuffle, fletcher32, szip, nbit, scaleoffset): any other
+#: is a plugin, a shared library HDF5 would load to read the dataset
+_HDF5_FILTERS = frozenset(range(1, 7))
 _NUMERIC_CLASSES = {
     "double",
     "single",
@@ -74,11 +81,20 @@ def _read_classic(path: Path, requests: list[Request]) -> list[np.ndarray]:
     from scipy.io import loadmat, whosmat
     from scipy.io.matlab import MatReadError, mat_struct
 
+    # what scipy raises on a file that is not MATLAB's (a pickle named .mat)
+    unreadable = (MatReadError, ValueError, OSError, NotImplementedError, IndexError)
     try:
-        names = [name for name, _, _ in whosmat(str(path))]
-        tops = sorted({r.column.split(".")[0] for r in requests} & set(names))
+        shapes = {name: shape for name, shape, _ in whosmat(str(path))}
+    except (*unreadable, EOFError, struct.error) as exc:
+        raise bad_file(path, f"a MATLAB file ({exc})") from None
+    names = list(shapes)
+    for r in requests:
+        if r.column.split(".")[0] in shapes:
+            check_declared(r, shapes[r.column.split(".")[0]])
+    tops = sorted({r.column.split(".")[0] for r in requests} & set(names))
+    try:
         data = loadmat(str(path), squeeze_me=True, struct_as_record=False, variable_names=tops)
-    except (MatReadError, ValueError, OSError, NotImplementedError) as exc:
+    except (*unreadable, EOFError, struct.error) as exc:
         raise bad_file(path, f"a MATLAB file ({exc})") from None
     out = []
     for r in requests:
@@ -121,10 +137,16 @@ def _read_hdf5(path: Path, requests: list[Request]) -> list[np.ndarray]:
                     if not isinstance(node, h5py.Group):
                         shown = ".".join(parts[:depth])
                         raise MappingError(r.key, f"'{shown}' is not a struct (in '{r.column}')")
-                    if part not in node:
+                    link = node.get(part, getlink=True)
+                    if link is None:
                         prefix = ".".join(parts[:depth])
                         names = [f"{prefix}.{k}" if prefix else k for k in node if k != "#refs#"]
                         raise unknown_column(r, names, "variable" if depth == 0 else "field")
+                    if not isinstance(link, h5py.HardLink):
+                        # a link names another object, here or in another file: not followed
+                        external = isinstance(link, h5py.ExternalLink)
+                        kind = "an external link" if external else "a soft link"
+                        raise _not_itself(path, ".".join(parts[: depth + 1]), kind)
                     node = node[part]
                 if isinstance(node, h5py.Group):
                     raise _not_numeric(r, "struct")
@@ -133,7 +155,34 @@ def _read_hdf5(path: Path, requests: list[Request]) -> list[np.ndarray]:
                     matlab_class = matlab_class.decode()
                 if matlab_class not in _NUMERIC_CLASSES or node.dtype.kind not in "fiu":
                     raise _not_numeric(r, matlab_class or str(node.dtype))
+                _refuse_foreign_storage(path, r.column, node)
+                check_declared(r, tuple(reversed(node.shape)))
                 out.append(np.asarray(node[()]).T)  # column-major: MATLAB N x 2 is 2 x N here
     except OSError as exc:
         raise bad_file(path, f"a MATLAB v7.3 file ({exc})") from None
     return out
+
+
+def _not_itself(path: Path, column: str, what: str) -> MappingError:
+    return MappingError(
+        "reference.file",
+        f"'{path.name}': '{column}' is {what}; refused (a MATLAB file is read only from itself)",
+    )
+
+
+def _refuse_foreign_storage(path: Path, column: str, dataset) -> None:
+    """Refuse a dataset whose values are not in the file itself or need a plugin library:
+    external storage (raw data in other files), a virtual dataset (mapped from other
+    datasets, maybe other files) or a filter that is not one of HDF5's own."""
+    if dataset.external:
+        raise _not_itself(path, column, f"stored in another file ('{dataset.external[0][0]}')")
+    if dataset.is_virtual:
+        raise _not_itself(path, column, "a virtual dataset (mapped from other datasets)")
+    plist = dataset.id.get_create_plist()
+    for k in range(plist.get_nfilters()):
+        code, _, _, name = plist.get_filter(k)
+        if code not in _HDF5_FILTERS:
+            shown = name.decode(errors="replace") or "unnamed"
+            raise _not_itself(
+                path, column, f"compressed by a user-defined filter ({shown}, id {code})"
+            )

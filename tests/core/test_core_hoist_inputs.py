@@ -420,6 +420,8 @@ def without(text, line):
         (lambda m: LOG, "t\n0\n1\n", "motion.file", "two rows of 2 or 3 columns"),
         (lambda m: LOG, GOOD_LOG.replace("0,10", "0,-5"), "motion.file", "positive"),
         (lambda m: LOG, "t,l\n0,10\n1,11\n2,12\n", "motion.file", "at least 5 rows"),
+        # issue 28: was "t is not strictly increasing" (0,0;500 read as t = 0, l = 0, v = 500)
+        (lambda m: LOG, "t;l\n0,0;500\n0,5;501\n1,0;502\n", "motion.file", "a decimal comma?"),
     ],
 )
 def test_bad_motion_is_one_line_exit_2(
@@ -444,6 +446,13 @@ def test_bad_motion_is_one_line_exit_2(
         ("order = [2, 3]", "order = [2, 3]\nphase = [0.1]", "phase", "one value per"),
         ("radius = 1.5", "radius = 0.003", "eccentricity", "below the radius"),
         ("order = [2, 3]", "order = [2, 3]\nfrequency = 1.0", "frequency", "unknown key"),
+        ("order = [2, 3]", "order = [2, 3]\ncolour = 1", "colour", "unknown key"),
+        (
+            "eccentricity = [0.002, 0.001]\norder = [2, 3]",
+            "eccentricity = []\norder = []",
+            "eccentricity",
+            "needs at least one component",
+        ),
     ],
 )
 def test_bad_sheave_is_one_line_exit_2(old, new, key, reason, fig6_text, tmp_path, capsys):
@@ -542,3 +551,22 @@ def test_noisy_drive_log_is_a_validity_warning(fig6_text, tmp_path):
     assert simulate(smooth).meta["warnings"] == []
     (warning,) = simulate(smooth.replace("motion", smoothing=0.0)).meta["warnings"]
     assert "validity.max_acceleration = 2 m/s^2" in warning and "motion.smoothing" in warning
+
+
+def test_a_drive_log_too_large_is_refused_before_parsing(fig6_text, tmp_path, capsys, monkeypatch):
+    """A 113 MB drive log (5e6 rows) took 436 s and 2.5 GB, then was blamed on
+    excitation[0]: it is refused at once, naming motion.file (the file's size; a file of
+    short rows by its count, here below a lowered limit)."""
+    from hoist.core import motion
+
+    monkeypatch.chdir(tmp_path)
+    with (tmp_path / "log.csv").open("w") as fh:
+        fh.write(GOOD_LOG)
+        fh.truncate(113 * 10**6)  # sparse: as large, written at once
+    text = scenario_text(fig6_text, motion=LOG)
+    refused(
+        text, "motion.file", "log.csv is 108 MiB; a table may have at most 64 MiB", tmp_path, capsys
+    )
+    monkeypatch.setattr(motion, "MAX_TABLE_ROWS", 3)
+    (tmp_path / "log.csv").write_text(GOOD_LOG)
+    refused(text, "motion.file", "log.csv has 6 rows; at most 3: thin it", tmp_path, capsys)

@@ -99,6 +99,8 @@ def test_scenario_prints_loadable_toml(tmp_path, capsys):
         (["freqs", "paper-fig6", "--length", "9", "--modes", "-3"], "galerkin.modes"),
         (["freqs", "paper-fig6", "--length", "9", "--modes", "100000"], "galerkin.modes"),
         (["freqs", "paper-fig6", "--length", "9", "--count", "0"], "--count"),
+        # issue 28: was accepted (and printed the 10 that the 10 trial functions give)
+        (["freqs", "paper-fig6", "--length", "9", "--count", "1000000"], "--count: from 1 to 10"),
         (["run", "galerkin", "paper-fig6", "--out", "/proc/x/r.csv"], "is not writable"),
         (["run", "galerkin", "paper-fig6", "--field-points", "3", "--out", "x.csv"], ".npz"),
         (["run", "galerkin", "paper-fig6", "--t-end", "0.001", "--out", "x.csv"], "output.t_end"),

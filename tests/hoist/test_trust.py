@@ -230,7 +230,7 @@ def test_closed_pipe_and_full_disk_end_quietly():
         "--length",
         "500",
         "--count",
-        "400",
+        "10",
     ]
     reader = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     reader.stdout.close()  # the reader went away, like `| head -0`

@@ -201,3 +201,126 @@ def test_whitespace_table(tmp_path, write_mapping):
     (tmp_path / "run.txt").write_text("# in-house code, run 7\ntime  u1_m\n" + "\n".join(rows))
     mapping = write_mapping("run.txt", [{"channel": "u1", "column": "u1_m"}], {"column": "time"})
     np.testing.assert_allclose(load_reference(mapping)["u1"], U1, rtol=1e-14, atol=1e-20)
+
+
+# --- issue 28: a foreign file reads only itself, and only what it may hold -------------
+
+
+@pytest.mark.parametrize("component_id", ["0", "-3"])
+def test_adams_res_component_ids_below_1_are_refused(tmp_path, write_mapping, component_id):
+    """id 0 read the step vector from its end (max |u1| 70 m, exit 0)."""
+    path = _res(tmp_path)
+    text = path.read_text()
+    dy = text.index('name="DY"')
+    old = text[dy : text.index("/>", dy)]
+    path.write_text(
+        text.replace(old, old.replace(old.split('id="')[1].split('"')[0], component_id))
+    )
+    mapping = write_mapping(
+        "run.res", [{"channel": "u1", "column": "ROPE1_END.DY"}], time={"column": "TIME"}
+    )
+    with pytest.raises(MappingError, match=f"component 'DY' has id {component_id}; ids are 1-b"):
+        load_reference(mapping)
+
+
+def _v73(path, build):
+    """A MATLAB v7.3 file: HDF5 behind MATLAB's 512-byte user block, ``build(fh, h5py)``
+    adding its variables beside a good time vector ``t``."""
+    h5py = pytest.importorskip("h5py")
+    with h5py.File(path, "w", userblock_size=512) as fh:
+        fh.create_dataset("t", data=T[None, :]).attrs["MATLAB_class"] = np.bytes_("double")
+        build(fh, h5py)
+    return path
+
+
+def _double(dataset):
+    dataset.attrs["MATLAB_class"] = np.bytes_("double")
+
+
+def _external_storage(fh, h5py, tmp_path):
+    secret = tmp_path / "secret.txt"
+    secret.write_bytes(b"root:x:0:0:root:/root:/bin/bash\n" * 30)
+    _double(fh.create_dataset("u1", (1, T.size), "f8", external=[(str(secret), 0, 8 * T.size)]))
+
+
+def _external_link(fh, h5py, tmp_path):
+    with h5py.File(tmp_path / "other.h5", "w") as other:
+        _double(other.create_dataset("u1", data=U1[None, :]))
+    fh["u1"] = h5py.ExternalLink(str(tmp_path / "other.h5"), "/u1")
+
+
+def _virtual(fh, h5py, tmp_path):
+    with h5py.File(tmp_path / "other.h5", "w") as other:
+        other.create_dataset("u1", data=U1[None, :])
+    layout = h5py.VirtualLayout(shape=(1, T.size), dtype="f8")
+    layout[:] = h5py.VirtualSource(str(tmp_path / "other.h5"), "u1", shape=(1, T.size))
+    _double(fh.create_virtual_dataset("u1", layout))
+
+
+def _plugin_filter(fh, h5py, tmp_path):
+    _double(fh.create_dataset("u1", data=U1[None, :], compression="lzf"))
+
+
+def _soft_link(fh, h5py, tmp_path):
+    _double(fh.create_dataset("data", data=U1[None, :]))
+    fh["u1"] = h5py.SoftLink("/data")
+
+
+@pytest.mark.parametrize(
+    ("build", "message"),
+    [
+        (_external_storage, "'u1' is stored in another file ('"),
+        (_external_link, "'u1' is an external link"),
+        (_virtual, "'u1' is a virtual dataset"),
+        (_plugin_filter, "'u1' is compressed by a user-defined filter (lzf, id 32000)"),
+        (_soft_link, "'u1' is a soft link"),
+    ],
+    ids=["external-storage", "external-link", "virtual", "user-filter", "soft-link"],
+)
+def test_matlab_v73_reads_only_itself(tmp_path, write_mapping, build, message):
+    """A dataset stored externally read the local file named inside it (/etc/passwd into
+    u1); an external link to another local file was followed."""
+    _v73(tmp_path / "s.mat", lambda fh, h5py: build(fh, h5py, tmp_path))
+    mapping = write_mapping("s.mat", [{"channel": "u1", "column": "u1"}], {"column": "t"})
+    with pytest.raises(MappingError) as err:
+        load_reference(mapping)
+    assert "key 'reference.file': 's.mat': " in str(err.value) and message in str(err.value)
+    assert "read only from itself" in str(err.value)
+
+
+def test_a_declared_2_gib_dataset_is_refused_before_reading(tmp_path, write_mapping):
+    """A 3 kB v7.3 file declaring a 2 GiB dataset was read to 4.3 GB in 43 s."""
+    path = _v73(
+        tmp_path / "big.mat",
+        lambda fh, h5py: _double(fh.create_dataset("u1", (1, 2**28), "f8", chunks=(1, 2**16))),
+    )
+    assert path.stat().st_size < 10_000
+    mapping = write_mapping("big.mat", [{"channel": "u1", "column": "u1"}], {"column": "t"})
+    with pytest.raises(MappingError, match=r"channel\[0\].column': 'u1' declares 268435456 x 1"):
+        load_reference(mapping)
+
+
+def test_a_classic_mat_variable_is_checked_by_its_declared_shape(
+    tmp_path, write_mapping, monkeypatch
+):
+    from hoist.reference import columns
+
+    monkeypatch.setattr(columns, "MAX_VALUES", 50)
+    savemat(tmp_path / "sim.mat", {"t": T, "u1": U1})
+    mapping = write_mapping("sim.mat", [{"channel": "u1", "column": "u1"}], {"column": "t"})
+    with pytest.raises(MappingError, match=r"time.column': 't' declares 1 x 101 = 101 values; at"):
+        load_reference(mapping)
+
+
+def test_a_pickle_named_mat_is_bad_input(tmp_path, write_mapping, capsys):
+    """It was an internal error (exit 1, IndexError)."""
+    import pickle
+
+    from hoist.cli import main
+
+    (tmp_path / "p.mat").write_bytes(pickle.dumps({"t": [0.0, 0.5, 1.0]}))
+    mapping = write_mapping("p.mat", [{"channel": "u1", "column": "y"}], {"column": "t"})
+    assert main(["import", str(mapping), "--out", str(tmp_path / "p.csv")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "key 'reference.file': 'p.mat' cannot be read as a MATLAB file" in err
+    assert "\n" not in err

@@ -236,3 +236,25 @@ def test_a_stored_model_result_becomes_a_reference_named_after_its_file(tmp_path
     ref = as_reference(tmp_path / "rig-run.csv")
     assert ref.meta["model"] == "reference" and ref.meta["source_model"] == "lumped"
     assert ref.meta["name"] == "rig-run" and list(ref.channels) == list(CHANNELS)
+
+
+@pytest.mark.parametrize(
+    ("channel", "y", "key", "step"),
+    [
+        ({"scale": 1e308}, 10.0, "scale", "the scale"),
+        ({"offset": 1.7e308}, 1e308, "offset", "the offset"),
+        ({"unit": "km"}, 1e306, "unit", "the unit conversion"),
+    ],
+)
+def test_values_beyond_a_float_are_refused_naming_the_key(
+    tmp_path, write_mapping, channel, y, key, step
+):
+    """`scale = 1e308` wrote inf into an imported result with exit 0."""
+    _csv(tmp_path, np.arange(0.0, 1.0, DT), y=np.full(100, y))
+    mapping = _one(write_mapping, **channel)
+    with pytest.raises(MappingError) as err:
+        load_reference(mapping)
+    assert str(err.value).startswith(
+        f"{mapping}: key 'reference.channel[0].{key}': not finite after {step}"
+    )
+    assert "data row 1 (t = 0 s)" in str(err.value)

@@ -296,6 +296,8 @@ class Excitation(Section):
                     "amplitude, frequency and phase need the same number of values",
                 )
         if self.kind == "sheave":
+            if n == 0:
+                raise ScenarioError(self.key_of("eccentricity"), "needs at least one component")
             for name in ("order", "phase"):
                 if len(getattr(self, name)) != n:
                     raise ScenarioError(
