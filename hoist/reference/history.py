@@ -156,7 +156,9 @@ def load_reference(mapping: Mapping | str | Path, scenario=None) -> TimeHistory:
     TimeHistory
         ``t`` (s) and the mapped channels only, in SI units; ``meta["model"]`` is
         ``"reference"``, with the label, the source file and its SHA-256, the format,
-        the mapping as given, the units read, the rows dropped and the uncertainty.
+        the units read, the rows dropped and the uncertainty, and the record of the
+        import in ``meta["provenance"]`` (:func:`hoist.core.provenance.import_record`:
+        the source, the mapping as given and ``scenario``'s run record).
 
     Raises
     ------
@@ -224,7 +226,8 @@ def as_reference(spec: TimeHistory | Mapping | str | Path, scenario=None) -> Tim
     stored result file (``hoist import`` output or any result the project reads).
 
     A result file of a model becomes a reference named after the file, its model kept as
-    ``meta["source_model"]``.
+    ``meta["source_model"]``; its import record is the file itself, for the scenario its
+    run records (so it is refused against another scenario, as an import is).
     """
     if isinstance(spec, TimeHistory):
         return spec
