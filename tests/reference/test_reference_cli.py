@@ -209,7 +209,13 @@ def validate_reference(scenario: Path, reference: Path, tmp_path) -> int:
 def test_an_import_for_another_scenario_is_refused(example, tmp_path, monkeypatch, capsys):
     """An import made with baseline = "quasi-static" under --scenario other.toml was
     accepted against another scenario: the import recorded no scenario."""
+    from hoist.core.scenario import load_scenario
+    from hoist.validate.settings import compared_scenario
+    from hoist.validate.stored import check_stored
+
     out = imported(example, tmp_path)
+    own = compared_scenario(load_scenario(example / "short-shaft.toml"))
+    check_stored("reference", TimeHistory.load(out), own, str(out))  # its own: accepted
     refuse_runs(monkeypatch)
     heavier = (example / "short-shaft.toml").read_text().replace("66500.0", "70000.0")
     (example / "heavier.toml").write_text(heavier)
