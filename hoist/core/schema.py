@@ -26,7 +26,9 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import numbers
+import os
 import re
+import stat
 import sys
 import tomllib
 from collections.abc import Callable, Mapping
@@ -53,6 +55,25 @@ KINDS = {
     "tables": "array of tables",
 }
 _NUMBER_WORDS = ("zero", "one", "two", "three", "four")
+#: bytes an input file may hold: a scenario is a few kB, and tomllib takes about a
+#: second a MiB
+MAX_INPUT_BYTES = 2**20
+#: parts a dotted key may have (hoist's own keys have at most three): tomllib's time
+#: grows with their square, 8,000 parts take seconds and 100,000 never end
+MAX_KEY_PARTS = 100
+#: one part of a dotted key (bare or quoted), and a run of parts joined by dots; both
+#: possessive, so that a search of a whole file takes linear time
+_PART = r"""(?>[A-Za-z0-9_-]++|"[^"\n]*+"|'[^'\n]*+')"""
+_KEY_PART = re.compile(_PART)
+_DOTTED_RUN = re.compile(_PART + r"(?:[ \t]*+\.[ \t]*+" + _PART + r")*+")
+#: what a path that is no regular file is, by its stat mode test
+_FILE_TYPES = (
+    (stat.S_ISDIR, "a folder"),
+    (stat.S_ISFIFO, "a named pipe (FIFO)"),
+    (stat.S_ISSOCK, "a socket"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+)
 
 
 @dataclass(frozen=True)
@@ -350,7 +371,7 @@ def _typed(s: Setting, key: str, value):
             raise ScenarioError(key, f"must be a string (got {value!r})")
         path = Path(value)
         if not path.is_file():
-            raise ScenarioError(key, f"file not found: {path}")
+            raise ScenarioError(key, not_regular(path))
         return path
     if kind == "table":
         if not isinstance(value, s.table):
@@ -393,14 +414,82 @@ def refuse_unknown(data: dict, known, key_of) -> None:
         )
 
 
+def not_regular(path: Path) -> str:
+    """Why ``path`` cannot be an input file (missing, a folder, a named pipe, ...), for a
+    message; "" for a regular file."""
+    try:
+        mode = os.stat(path).st_mode
+    except FileNotFoundError:
+        return f"file not found: {path}"
+    except OSError as exc:
+        return f"cannot be read: {path} ({exc.strerror or exc})"
+    problem = _file_type(mode)
+    return f"{path} {problem}" if problem else ""
+
+
+def _file_type(mode: int) -> str:
+    """ "" for a regular file, else what the file is instead ("is a folder, ...")."""
+    if stat.S_ISREG(mode):
+        return ""
+    what = next((name for test, name in _FILE_TYPES if test(mode)), "a special file")
+    return f"is {what}, not a regular file"
+
+
+def _input_text(path: Path, what: str) -> str:
+    """The text of the input file ``path``, refused before it is read when it is no
+    regular file (reading a named pipe waits for a writer, for ever) or larger than
+    :data:`MAX_INPUT_BYTES`."""
+    try:
+        # non-blocking: opening a named pipe would wait for a writer; the checks are made
+        # on the opened file, so that a file swapped after a check cannot pass
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
+    except FileNotFoundError:
+        raise ScenarioError(what, f"{what} file not found: {path}") from None
+    try:
+        info = os.fstat(fd)
+        problem = _file_type(info.st_mode)
+        if problem:
+            raise ScenarioError("", problem, file=path)
+        if info.st_size > MAX_INPUT_BYTES:
+            raise ScenarioError(
+                "",
+                f"holds {info.st_size} bytes; an input file holds at most {MAX_INPUT_BYTES} "
+                "(1 MiB)",
+                file=path,
+            )
+        with open(fd, "rb", closefd=False) as fh:
+            # TOML is UTF-8 by definition (the locale's encoding is not)
+            return fh.read().decode("utf-8")
+    finally:
+        os.close(fd)
+
+
+def _refuse_deep_keys(text: str, path: Path) -> None:
+    """Refuse a dotted key of more than :data:`MAX_KEY_PARTS` parts before tomllib reads
+    it (a dotted value such as a float or a date counts too, but has at most a few)."""
+    for run in _DOTTED_RUN.finditer(text):
+        if run.end() - run.start() < 2 * MAX_KEY_PARTS + 1:
+            continue  # too short to hold that many parts and their dots
+        parts = len(_KEY_PART.findall(run.group()))
+        if parts > MAX_KEY_PARTS:
+            line = text.count("\n", 0, run.start()) + 1
+            raise ScenarioError(
+                "",
+                f"line {line}: a dotted key of {parts} parts; at most {MAX_KEY_PARTS}",
+                file=path,
+            )
+
+
 def read_toml(path: str | Path, root, what: str):
     """Read the input file ``path`` into the :class:`Section` ``root``, strictly.
 
-    The one reader of every input file (scenarios, suite files, sweep specs): the file
-    must exist, be readable UTF-8 TOML and not nest too deeply; then
-    :func:`read_section` builds ``root`` with relative paths resolved against the file's
-    folder. Every error is a :class:`~hoist.core.errors.ScenarioError` whose message
-    names the file, the key (as the file spells it) and the reason, on one line.
+    The one reader of every input file (scenarios, suite files, sweep specs, mapping
+    files): the file must be a regular file of at most :data:`MAX_INPUT_BYTES`, readable
+    UTF-8 TOML whose dotted keys have at most :data:`MAX_KEY_PARTS` parts and that does
+    not nest too deeply; then :func:`read_section` builds ``root`` with relative paths
+    resolved against the file's folder. Every error is a
+    :class:`~hoist.core.errors.ScenarioError` whose message names the file, the key (as
+    the file spells it) and the reason, on one line.
 
     Parameters
     ----------
@@ -419,11 +508,10 @@ def read_toml(path: str | Path, root, what: str):
         were given).
     """
     path = Path(path)
-    if not path.is_file():
-        raise ScenarioError(what, f"{what} file not found: {path}")
     try:
-        # TOML is UTF-8 by definition; read_text() used the locale's encoding
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        text = _input_text(path, what)
+        _refuse_deep_keys(text, path)
+        data = tomllib.loads(text)
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
         raise ScenarioError("", f"not valid TOML: {exc}", file=path) from None
     except RecursionError:
@@ -466,36 +554,42 @@ def read_section(cls, data: Any, key: str, base: Path, index: int | None = None)
     def sub(name: str) -> str:
         return f"{key}.{name}" if key else name
 
-    data = _upgraded(cls, data, sub)
+    data, spelled = _upgraded(cls, data, sub)
     known = [toml_key(f, s) for f, s in fields if s.applies(kind)]
     refuse_unknown(data, known, sub)
     values: dict[str, Any] = {} if index is None else {"index": index}
-    for f, s in fields:
-        name = toml_key(f, s)
-        if not s.applies(kind):
-            continue
-        if name not in data:
-            if s.required:
-                raise ScenarioError(sub(name), "missing")
-            continue
-        values[f.name] = _read_value(s, data[name], sub(name), base)
-    return cls(**values)
+    try:
+        for f, s in fields:
+            name = toml_key(f, s)
+            if not s.applies(kind):
+                continue
+            if name not in data:
+                if s.required:
+                    raise ScenarioError(sub(name), "missing")
+                continue
+            values[f.name] = _read_value(s, data[name], sub(name), base)
+        return cls(**values)
+    except ScenarioError as exc:
+        # a value given in an old spelling is named as the file spells it
+        exc.key = spelled.get(exc.key, exc.key)
+        raise
 
 
 #: the old keys already named in this process
 _NOTED: set[str] = set()
 
 
-def _upgraded(cls, data: dict, sub: Callable[[str], str]) -> dict:
-    """``data`` with the old keys of ``cls._renamed`` moved to the keys that replaced them.
+def _upgraded(cls, data: dict, sub: Callable[[str], str]) -> tuple[dict, dict[str, str]]:
+    """``data`` with the old keys of ``cls._renamed`` moved to the keys that replaced them,
+    and the dotted key of each moved value to its old spelling.
 
     An old key's placeholder (0 or ""), which meant "left out", is dropped. Each old key
     is named once per process on standard error; one given in both spellings is refused.
     """
     old = [name for name in cls._renamed if name in data]
     if not old:
-        return data
-    data = dict(data)
+        return data, {}
+    data, spelled = dict(data), {}
     for name in old:
         table, _, key = cls._renamed[name].rpartition(".")
         value = data.pop(name)
@@ -513,7 +607,8 @@ def _upgraded(cls, data: dict, sub: Callable[[str], str]) -> dict:
             )
         if not (value == 0 or value == "") or isinstance(value, bool):
             data[table] = {**target, key: value}
-    return data
+            spelled[f"{sub(table)}.{key}"] = sub(name)
+    return data, spelled
 
 
 def _variant(cls, fields, data: dict, key: str) -> str | None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import os
 import re
 import subprocess
 import sys
@@ -42,11 +43,15 @@ def test_reference_page_is_up_to_date(name):
         (b"a = [\n", "not valid TOML"),
         (b'description = "caf\xe9"\n', "not valid TOML"),
         (b"a = " + b"[" * 5000 + b"]" * 5000 + b"\n", "too deeply"),
+        (b"x" + b".a" * 8000 + b" = 1\n", "line 1: a dotted key of 8001 parts; at most 100"),
+        (b"[t]\n" + b'"a".a . ' * 50 + b"b = 1\n", "line 2: a dotted key of 101 parts"),
+        (b"#" * 2**20 + b"\n", "holds 1048577 bytes; an input file holds at most 1048576"),
     ],
 )
 def test_every_input_file_has_one_error_handling(name, content, reason, tmp_path):
-    """Syntax errors, bad encodings and too-deep nesting of any input file are one
-    ScenarioError naming the file (the sweep reader used to miss RecursionError)."""
+    """Syntax errors, bad encodings, too-deep nesting, keys of too many dotted parts and
+    files too large of any input file are one ScenarioError naming the file (the sweep
+    reader used to miss RecursionError; tomllib took 3.3 s on 8,000 parts)."""
     path = tmp_path / "in.toml"
     path.write_bytes(content)
     with pytest.raises(ScenarioError, match=f"in.toml: .*{reason}"):
@@ -63,9 +68,59 @@ def test_unreadable_and_missing_input_files(name, tmp_path, monkeypatch):
     def refuse(*args, **kwargs):
         raise PermissionError(13, "Permission denied")
 
-    monkeypatch.setattr(Path, "read_text", refuse)
+    monkeypatch.setattr(schema.os, "open", refuse)  # root reads any file: fake a refusal
     with pytest.raises(ScenarioError, match="in.toml: cannot be read \\(Permission denied\\)"):
         read_toml(path, INPUT_FILES[name].root, name)
+
+
+def test_input_files_that_hung_are_refused_at_once(tmp_path):
+    """Issue 28, item 15: a key of 100,000 dotted parts (tomllib never finished) and a
+    scenario that is a named pipe (a read waits for a writer for ever) are one line and
+    exit 2 within seconds (the timeout)."""
+    deep = tmp_path / "deep.toml"
+    deep.write_text("x" + ".a" * 100_000 + " = 1\n")
+    pipe = tmp_path / "pipe.toml"
+    os.mkfifo(pipe)
+    for path, reason in (
+        (deep, "line 1: a dotted key of 100001 parts; at most 100"),
+        (pipe, "is a named pipe (FIFO), not a regular file"),
+    ):
+        done = subprocess.run(
+            [sys.executable, "-m", "hoist", "scenario", str(path)],
+            capture_output=True,
+            text=True,
+            timeout=15,
+            check=False,
+        )
+        assert (done.returncode, done.stderr) == (2, f"hoist: error: {path}: {reason}\n")
+
+
+def test_a_table_file_must_be_a_regular_file(tmp_path, fig6_text):
+    """A drive log that is a named pipe or a folder is named as such, not "not found"."""
+    pipe, folder = tmp_path / "log.csv", tmp_path / "logs"
+    os.mkfifo(pipe)
+    folder.mkdir()
+    start, end = fig6_text.index("[motion]"), fig6_text.index("\n[", fig6_text.index("[motion]"))
+    for path, what in ((pipe, "a named pipe (FIFO)"), (folder, "a folder")):
+        scenario = tmp_path / "s.toml"
+        motion = f'[motion]\nkind = "table"\nfile = "{path.name}"\n'
+        scenario.write_text(fig6_text[:start] + motion + fig6_text[end:])
+        with pytest.raises(ScenarioError, match=f"'motion.file': {path} is {re.escape(what)}, "):
+            load_scenario(scenario)
+
+
+def test_a_value_in_an_old_spelling_is_named_as_the_file_spells_it(tmp_path, fig6_text):
+    """[validate] galerkin_modes = -3 was reported as validate.galerkin.modes (before the
+    table [validate.galerkin], as galerkin.modes)."""
+    start = fig6_text.index("[validate.galerkin]")
+    text = fig6_text[:start] + fig6_text[fig6_text.index("[[validate.gate]]") :]
+    path = tmp_path / "old.toml"
+    path.write_text(text.replace("[validate]\n", "[validate]\ngalerkin_modes = -3\n"))
+    with pytest.raises(ScenarioError) as info:
+        load_scenario(path)
+    assert str(info.value) == (
+        f"{path}: key 'validate.galerkin_modes': must be a positive integer (got -3)"
+    )
 
 
 @pytest.mark.parametrize("name", INPUT_FILES)

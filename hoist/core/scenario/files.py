@@ -7,6 +7,7 @@ declarations of :mod:`hoist.core.scenario` through :mod:`hoist.core.schema`.
 from __future__ import annotations
 
 import dataclasses
+import os
 import sys
 from dataclasses import dataclass
 from importlib import resources
@@ -96,14 +97,13 @@ def load_scenario(spec: str | Path) -> Scenario:
             "of that name (rename the file, or run from another folder, for the preset)",
             file=sys.stderr,
         )
-    if not path.is_file():
-        if str(spec) in preset_names():
-            path = Path(str(resources.files("hoist.core") / "presets" / f"{spec}.toml"))
-        else:
-            raise ScenarioError(
-                "scenario",
-                f"'{spec}' is neither a file nor a preset (presets: {', '.join(preset_names())})",
-            )
+    if not path.is_file() and str(spec) in preset_names():
+        path = Path(str(resources.files("hoist.core") / "presets" / f"{spec}.toml"))
+    elif not os.path.lexists(path):
+        raise ScenarioError(
+            "scenario",
+            f"'{spec}' is neither a file nor a preset (presets: {', '.join(preset_names())})",
+        )
     scenario, data = schema.read_toml(path, Scenario, "scenario")
     try:
         return resolved(scenario, data)
