@@ -33,7 +33,7 @@ from hoist.validate.pairs import (
     compared_pairs,
     compared_sides,
 )
-from hoist.validate.settings import check_settings
+from hoist.validate.settings import check_settings, named_as_compared
 from hoist.validate.stored import check_stored, refuse_same_data
 from hoist.validate.validation import Validation
 from hoist.validate.vv20 import (
@@ -132,7 +132,8 @@ def validate_scenario(
     # and runs too big or unresolved, which each model would refuse only when its turn came
     for model in MODELS:
         if model not in results:
-            MODEL_INFO[model].check(per_model[model])
+            with named_as_compared(scenario):
+                MODEL_INFO[model].check(per_model[model])
     try:
         v = _run_and_compare(
             scenario,

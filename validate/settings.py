@@ -3,6 +3,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
+
 from hoist.core.errors import ScenarioError
 from hoist.core.overrides import compared_settings
 from hoist.core.scenario import Scenario, whole_multiple
@@ -21,7 +24,8 @@ def check_settings(scenario: Scenario) -> None:
     ------
     ScenarioError
         Naming the ``validate.*`` key: t_start not at least two output intervals before
-        the end of the run, lowpass_hz not below the Nyquist frequency 0.5 / output.dt,
+        the end of the run, lowpass_hz not below the Nyquist frequency 0.5 / output.dt
+        or below 1 / t_end,
         a convergence (or compared, validate.lumped.*) segment length that does not divide
         motion.initial_length, or such a time step that does not divide output.dt.
     """
@@ -38,6 +42,14 @@ def check_settings(scenario: Scenario) -> None:
             "validate.lowpass_hz",
             f"{v.lowpass_hz:g} Hz must lie below the Nyquist frequency {nyquist:g} Hz "
             f"of the output samples (0.5 / output.dt)",
+        )
+    if v.lowpass_hz * t_end < 1.0:
+        # slower than the run, the filter keeps its mean only (and far below, its
+        # design is singular)
+        raise ScenarioError(
+            "validate.lowpass_hz",
+            f"{v.lowpass_hz:g} Hz must be at least 1 / t_end = {1.0 / t_end:.3g} Hz: a "
+            "cut-off slower than the run keeps only its mean",
         )
     # the compared lumped settings too: the lumped model refuses them only after the
     # Galerkin run, and under the lumped.* key even when [validate] set them; a
@@ -77,6 +89,21 @@ def check_settings(scenario: Scenario) -> None:
                 f"{h:g} s must divide the output interval output.dt = {dt:g} s a whole "
                 "number of times",
             )
+
+
+@contextmanager
+def named_as_compared(scenario: Scenario) -> Iterator[None]:
+    """Name a :class:`~hoist.core.errors.ScenarioError` about a model setting that
+    ``[validate.galerkin]`` or ``[validate.lumped]`` of ``scenario`` changed by that key
+    (``validate.lumped.segment_length``, not the ``lumped.segment_length`` it replaced)."""
+    try:
+        yield
+    except ScenarioError as exc:
+        section, _, name = exc.key.partition(".")
+        if section in ("galerkin", "lumped"):
+            if name in getattr(scenario.validate, section).changes():
+                exc.key = f"validate.{exc.key}"
+        raise
 
 
 def compared_scenario(

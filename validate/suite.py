@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from hoist.core import interrupt
-from hoist.core.errors import HoistError, ScenarioError, SimulationError
+from hoist.core.errors import HoistError, MappingError, ScenarioError, SimulationError
 from hoist.core.files import atomic_open, safe_name, staged_folder
 from hoist.core.overrides import perturbed
 from hoist.core.scenario import load_scenario
@@ -143,10 +143,24 @@ def load_suite(path: Path) -> Suite:
 
     # fail on a bad scenario, [validate] value, perturbation or mapping before the runs
     for case in cases:
-        perturbed(compared_scenario(load_scenario(case.scenario)), list(case.perturb))
-        if case.reference is not None and case.reference.suffix.lower() == ".toml":
-            load_mapping(case.reference)
+        try:
+            perturbed(compared_scenario(load_scenario(case.scenario)), list(case.perturb))
+            if case.reference is not None and case.reference.suffix.lower() == ".toml":
+                load_mapping(case.reference)
+        except ScenarioError as exc:
+            raise _in_case(exc, case, path) from None
     return Suite(path, declared.description, tuple(cases))
+
+
+def _in_case(exc: ScenarioError, case: SuiteCase, path: Path) -> ScenarioError:
+    """``exc``, raised for ``case``'s scenario, perturbation or mapping, as an error of
+    the suite file ``path`` at the case's key (``case[2].perturb``)."""
+    # the case's own values: a scenario that is neither a file nor a preset, a perturbation
+    own = {"scenario": "scenario", "--perturb": "perturb"}.get(exc.key)
+    if exc.file is None and own is not None:
+        return ScenarioError(case.key_of(own), exc.reason, file=path)
+    where = "reference" if isinstance(exc, MappingError) else "scenario"
+    return ScenarioError(case.key_of(where), str(exc), file=path)
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ import os
 import signal
 import sys
 import traceback
+import warnings
 
 from hoist.core import interrupt
 from hoist.core.errors import EXIT_BAD_INPUT, EXIT_FAILED, HoistError, SimulationError
@@ -81,6 +82,14 @@ def _replace_closed_streams() -> bool:
     return closed["stdout"]
 
 
+def _warning_line(message, category, filename, lineno, line=None) -> str:
+    """A Python warning (numpy's overflow, say) as one line of standard error, not the
+    standard two with the source line."""
+    return (
+        f"hoist: warning: {category.__name__}: {message} ({os.path.basename(filename)}:{lineno})\n"
+    )
+
+
 def _debugging(args: argparse.Namespace | None) -> bool:
     return bool(getattr(args, "debug", False)) or os.environ.get(DEBUG_VARIABLE, "") not in (
         "",
@@ -99,6 +108,7 @@ def main(argv: list[str] | None = None) -> int:
     the commands whose output it is (``scenario``, ``freqs``).
     """
     stdout_closed = _replace_closed_streams()
+    warnings.formatwarning = _warning_line
     interrupt.reset()
     args = None
     try:

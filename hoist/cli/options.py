@@ -8,8 +8,11 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Iterable, Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 
+from hoist.core.errors import HoistError, ScenarioError
 from hoist.core.results import TimeHistory
 from hoist.core.scenario import Scenario, preset_names
 
@@ -66,8 +69,25 @@ def executor_options(parser: argparse.ArgumentParser) -> None:
         "--workers",
         type=int,
         metavar="N",
-        help="local worker processes (default: one per core; 0: in this process)",
+        help="local worker processes (default: one per core; at most one per core and one "
+        "per run; 0: in this process)",
     )
+
+
+def executor_line(args: argparse.Namespace, runs: int) -> str:
+    """Where the ``runs`` of a command with :func:`executor_options` go, for its first
+    line; a ``--workers`` above the cores or the runs says what it was bounded to."""
+    from hoist.studies.sweep.executors import cores, local_workers
+
+    workers = local_workers(args.workers, runs, args.scheduler)
+    if args.scheduler:
+        return f"the Dask scheduler {args.scheduler}"
+    if not workers:
+        return "this process, one run at a time"
+    line = f"{workers} local worker process" + ("es" if workers > 1 else "")
+    if args.workers is not None and workers < args.workers:
+        line += f" (--workers {args.workers}: at most one per core, {cores()}, and per run, {runs})"
+    return line
 
 
 def resume_options(parser: argparse.ArgumentParser, run: str) -> None:
@@ -97,10 +117,40 @@ def uncertainty_option(parser: argparse.ArgumentParser, effect: str) -> None:
     )
 
 
+def option_keys(section: str, names: Iterable[str]) -> dict[str, str]:
+    """Dotted scenario key -> the option ``--NAME`` that sets it, for ``names`` of
+    ``section`` (``"output", ["t_end"]`` gives ``{"output.t_end": "--t-end"}``)."""
+    return {f"{section}.{name}": f"--{name.replace('_', '-')}" for name in names}
+
+
+@contextmanager
+def named_by_options(options: Mapping[str, str]) -> Iterator[None]:
+    """Report a :class:`~hoist.core.errors.ScenarioError` about a key that an option
+    set as an error of that option (``--t-end: must be positive``): the value is the
+    command line's, not a file's.
+
+    Parameters
+    ----------
+    options : mapping of str to str
+        Dotted scenario key -> the option that set it, for the options given.
+    """
+    try:
+        yield
+    except ScenarioError as exc:
+        option = options.get(exc.key) if exc.file is None else None
+        if option is None:
+            raise
+        raise HoistError(f"{option}: {exc.reason}") from None
+
+
 def apply(scenario: Scenario, section: str, **changes) -> Scenario:
-    """Apply the options the user gave (None means not given) to one section."""
+    """Apply the options the user gave (None means not given) to one section; a value
+    the section refuses is named by its option."""
     given = {k: v for k, v in changes.items() if v is not None}
-    return scenario.replace(section, **given) if given else scenario
+    if not given:
+        return scenario
+    with named_by_options(option_keys(section, given)):
+        return scenario.replace(section, **given)
 
 
 def with_output(scenario: Scenario, args: argparse.Namespace) -> Scenario:

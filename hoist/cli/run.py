@@ -9,6 +9,8 @@ from pathlib import Path
 
 from hoist.cli.options import (
     apply,
+    named_by_options,
+    option_keys,
     output_options,
     print_warnings,
     scenario_argument,
@@ -157,10 +159,27 @@ def run_scenario(args) -> Scenario:
     return scenario
 
 
-def cmd_run(args) -> int:
-    """Handler of ``hoist run MODEL``."""
+def given_options(args) -> dict[str, str]:
+    """Dotted scenario key -> option, for the options of ``hoist run MODEL`` given."""
     model = MODEL_INFO[args.model]
-    return _run_and_save(model, run_scenario(args), Path(args.out), args.scenario)
+    sections = {"t_end": "output", "dt": "output"} | {
+        option.key: option.section or model.section
+        for option in RUN_COMMANDS.get(model.name, ("", ()))[1]
+    }
+    return {
+        key: flag
+        for name, section in sections.items()
+        if getattr(args, name) is not None
+        for key, flag in option_keys(section, [name]).items()
+    }
+
+
+def cmd_run(args) -> int:
+    """Handler of ``hoist run MODEL``: a value an option gave is named by that option,
+    also when the model refuses the run it makes (too many steps)."""
+    model = MODEL_INFO[args.model]
+    with named_by_options(given_options(args)):
+        return _run_and_save(model, run_scenario(args), Path(args.out), args.scenario)
 
 
 def register(commands) -> None:

@@ -11,7 +11,7 @@ import json
 import math
 from pathlib import Path
 
-from hoist.cli.options import scenario_argument
+from hoist.cli.options import named_by_options, option_keys, scenario_argument
 from hoist.core.errors import HoistError
 from hoist.core.files import check_writable_file, check_writable_folder, safe_name, write_text
 from hoist.core.models import MODEL_INFO, MODELS
@@ -113,7 +113,8 @@ def cmd_response(args) -> int:
     settings = _settings(args)
     out = check_writable_folder(args.out, "--out")
     stem = safe_name(scenario.name, "name")  # before the run: it names the files
-    study = response_study(scenario, args.model, **settings)
+    with named_by_options(option_keys("galerkin", settings)):
+        study = response_study(scenario, args.model, **settings)
     written = response_report(study, out / f"{stem}_response.pdf")
     rows = [{"model": study.model, **p.to_dict()} for p in study.peaks]
     if rows:
@@ -135,12 +136,14 @@ def cmd_actuator(args) -> int:
     scenarios = [load_scenario(s) for s in args.scenario]
     for law in laws:
         for s in scenarios:
-            # checked as a scenario key before any run ("table" needs actuator.file)
-            s.replace("actuator", law=law, file=s.actuator.file if law == "table" else None)
+            # checked before any run ("table" needs the scenario's actuator.file)
+            with named_by_options({"actuator.law": "--laws"}):
+                s.replace("actuator", law=law, file=s.actuator.file if law == "table" else None)
     settings = _settings(args)
     out = check_writable_folder(args.out, "--out")
     stem = "actuator_" + "_".join(safe_name(s.name, "name") for s in scenarios)
-    studies = [actuator_study(s, laws, args.model, **settings) for s in scenarios]
+    with named_by_options(option_keys("galerkin", settings)):
+        studies = [actuator_study(s, laws, args.model, **settings) for s in scenarios]
     written = actuator_report(studies, out / f"{stem}.pdf")
     rows = [row for s in studies for row in s.rows()]
     written.append(write_text(out / f"{stem}.csv", _csv(rows)))

@@ -9,10 +9,9 @@ input, which :func:`hoist.cli.main` prints as one line with exit code 2.
 from __future__ import annotations
 
 import argparse
-import os
 from pathlib import Path
 
-from hoist.cli.options import executor_options, resume_options
+from hoist.cli.options import executor_line, executor_options, resume_options
 from hoist.core.interrupt import Interrupted
 
 #: failed cases listed at the end of a sweep (all of them are in sweep.csv)
@@ -46,16 +45,13 @@ def sweep_command(args: argparse.Namespace) -> int:
     from hoist.studies.sweep.identity import case_id
 
     spec = load_sweep(args.spec)
-    workers = (os.cpu_count() or 1) if args.workers is None else args.workers
-    where = f"{workers} local worker processes" if workers else "this process, one case at a time"
-    if args.scheduler:
-        where = f"the Dask scheduler {args.scheduler}"
+    where = executor_line(args, len(spec.cases))
     print(f"sweep {args.spec}: {len(spec.cases)} {spec.model} cases on {where}", flush=True)
     try:
         summary = run_sweep(
             spec,
             args.out,
-            workers=workers,
+            workers=args.workers,
             scheduler=args.scheduler,
             resume=args.resume,
             time_limit=args.timeout or None,

@@ -12,12 +12,13 @@ import argparse
 from pathlib import Path
 
 from hoist.cli.options import (
-    apply,
+    executor_line,
     executor_options,
     output_options,
     resume_options,
     scenario_argument,
     uncertainty_option,
+    with_output,
 )
 from hoist.core.errors import EXIT_FAILED, EXIT_OK
 from hoist.core.interrupt import Interrupted
@@ -59,20 +60,17 @@ def uncertainty_command(args: argparse.Namespace) -> int:
     """Handler of ``hoist uncertainty``."""
     from hoist.core.scenario import load_scenario, with_uncertainty
     from hoist.studies.sweep.table import SweepTable
+    from hoist.studies.uncertainty.design import uncertainty_of
     from hoist.studies.uncertainty.run import (
         run_uncertainty,
         sensitivity_table,
         statistics_table,
     )
 
-    scenario = apply(load_scenario(args.scenario), "output", t_end=args.t_end, dt=args.dt)
+    scenario = with_output(load_scenario(args.scenario), args)
     if args.uncertainty is not None:
         scenario = with_uncertainty(scenario, args.uncertainty)
-    where = "this process" if args.workers == 0 else "local worker processes, one per core"
-    if args.workers:
-        where = f"{args.workers} local worker processes"
-    if args.scheduler:
-        where = f"the Dask scheduler {args.scheduler}"
+    where = executor_line(args, uncertainty_of(scenario).runs)
     print(f"uncertainty {scenario.name}: {args.model} on {where}", flush=True)
     try:
         result = run_uncertainty(

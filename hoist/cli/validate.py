@@ -13,7 +13,14 @@ import sys
 import time
 from pathlib import Path
 
-from hoist.cli.options import ci_options, print_lines, table_format_option, uncertainty_option
+from hoist.cli.options import (
+    ci_options,
+    named_by_options,
+    option_keys,
+    print_lines,
+    table_format_option,
+    uncertainty_option,
+)
 from hoist.core import interrupt
 from hoist.core.errors import HoistError, SimulationError
 from hoist.core.files import (
@@ -60,7 +67,9 @@ def validate_command(args) -> int:
     original = load_scenario(args.scenario)
     if args.uncertainty is not None:
         original = with_uncertainty(original, args.uncertainty)
-    scenario = compared_scenario(original, modes=args.modes, backend=args.backend)
+    flags = option_keys("galerkin", ["modes"]) if args.modes is not None else {}
+    with named_by_options(flags):
+        scenario = compared_scenario(original, modes=args.modes, backend=args.backend)
     if args.thorough:
         scenario = scenario.replace("validate", convergence_thorough=True)
     stored = {model: getattr(args, model) for model in MODELS if getattr(args, model) is not None}

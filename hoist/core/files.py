@@ -140,6 +140,8 @@ def _nearest_folder(path: Path, option: str, shown: Path) -> Path:
     refused command leaves no trace). Returns that ancestor."""
     ancestor = path
     while not os.path.exists(ancestor):  # False, not an error, for a name too long
+        if os.path.islink(ancestor):  # a link in a loop, or to a missing path
+            raise HoistError(f"{option} '{shown}': '{ancestor}' is a link that leads nowhere")
         ancestor = ancestor.parent
     if not ancestor.is_dir():
         raise HoistError(f"{option} '{shown}': '{ancestor}' is a file, not a folder")

@@ -6,6 +6,7 @@ array of times, in m, m/s and m/s^2. Lengths grow downward (pay-out positive).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
@@ -216,21 +217,23 @@ class SCurveProfile:
         d, v_max, a, j = abs(self.travel), self.max_speed, self.acceleration, self.jerk
         if d == 0.0:
             return 0.0, 0.0, 0.0, 0.0, 0.0
+        # plain float products and math.sqrt: extreme inputs give inf (a run too long,
+        # refused by the scenario), where ** and numpy raise or warn
 
         def half(v: float) -> tuple[float, float]:
             # jerk time and constant-acceleration time of a rise from rest to v
             if v * j >= a * a:
                 return a / j, max(v / a - a / j, 0.0)
-            return float(np.sqrt(v / j)), 0.0
+            return math.sqrt(v / j), 0.0
 
         t_j, t_a = half(v_max)
         if d >= v_max * (2.0 * t_j + t_a):
             return j * t_j if t_a == 0.0 else a, v_max, t_j, t_a, d / v_max - 2.0 * t_j - t_a
         # no cruise: each half covers d / 2 = v (2 t_j + t_a) / 2
-        if d >= 2.0 * a**3 / j**2:
-            peak = 0.5 * a * (np.sqrt((a / j) ** 2 + 4.0 * d / a) - a / j)
+        if d * j * j >= 2.0 * a * a * a:  # d >= 2 a^3 / j^2, also where j^2 is 0
+            peak = 0.5 * a * (math.sqrt((a / j) * (a / j) + 4.0 * d / a) - a / j)
         else:
-            peak = (0.5 * d * np.sqrt(j)) ** (2.0 / 3.0)
+            peak = (0.5 * d * math.sqrt(j)) ** (2.0 / 3.0)
         t_j, t_a = half(float(peak))
         return (j * t_j if t_a == 0.0 else a), float(peak), t_j, t_a, 0.0
 

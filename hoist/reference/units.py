@@ -21,6 +21,11 @@ _DIMENSION_NAMES = {
 }
 #: a hyphen between two letters is a product in Adams spellings (newton-meter)
 _HYPHEN = re.compile(r"(?<=[A-Za-z])-(?=[A-Za-z])")
+#: longest unit spelling read (a unit is a few characters: meter/sec**2): pint takes
+#: seconds on a long one, and a message shows it
+MAX_UNIT_LENGTH = 64
+#: what a unit spelling is made of: names, exponents, products and quotients
+_UNIT_SPELLING = re.compile(r"[A-Za-z0-9_ .*/^()-]+")
 
 
 @cache
@@ -31,11 +36,12 @@ def _registry():
 
 
 def _quantity(spelling: str):
-    import pint
-
+    if not _UNIT_SPELLING.fullmatch(spelling):
+        return None
     try:
         return _registry().Quantity(1.0, _HYPHEN.sub(" * ", spelling.replace("^", "**")))
-    except (pint.errors.PintError, AttributeError, TypeError, ValueError, SyntaxError):
+    except Exception:  # pint evaluates the spelling: an odd one raises anything
+        # (AssertionError, ZeroDivisionError, RecursionError, ...), and is no unit
         return None
 
 
@@ -66,6 +72,10 @@ def to_si(values: np.ndarray, unit: str, target: str, key: str, what: str) -> np
     MappingError
         For an unknown unit or one of another dimension than ``target``.
     """
+    if len(unit) > MAX_UNIT_LENGTH:
+        raise MappingError(
+            key, f"unit '{unit[:20]}...' is {len(unit)} characters long; at most {MAX_UNIT_LENGTH}"
+        )
     given = _quantity(unit)
     if given is None:
         raise MappingError(key, f"unknown unit '{unit}'")

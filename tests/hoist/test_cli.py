@@ -90,18 +90,18 @@ def test_scenario_prints_loadable_toml(tmp_path, capsys):
 @pytest.mark.parametrize(
     "args, key",
     [
-        (["run", "galerkin", "paper-fig6", "--modes", "0", "--out", "x.csv"], "galerkin.modes"),
+        (["run", "galerkin", "paper-fig6", "--modes", "0", "--out", "x.csv"], "--modes: "),
         (["run", "galerkin", "no-such", "--out", "x.csv"], "neither a file nor a preset"),
         (["run", "galerkin", "paper-fig6", "--out", "x.txt"], "--out"),
-        (["run", "galerkin", "paper-fig6", "--dt", "-1", "--out", "x.csv"], "output.dt"),
+        (["run", "galerkin", "paper-fig6", "--dt", "-1", "--out", "x.csv"], "--dt: "),
         (["freqs", "paper-fig6", "--length", "0"], "length"),
         (["freqs", "paper-fig6", "--length", "inf"], "length"),
-        (["freqs", "paper-fig6", "--length", "9", "--modes", "-3"], "galerkin.modes"),
-        (["freqs", "paper-fig6", "--length", "9", "--modes", "100000"], "galerkin.modes"),
+        (["freqs", "paper-fig6", "--length", "9", "--modes", "-3"], "--modes: "),
+        (["freqs", "paper-fig6", "--length", "9", "--modes", "100000"], "--modes: "),
         (["freqs", "paper-fig6", "--length", "9", "--count", "0"], "--count"),
         (["run", "galerkin", "paper-fig6", "--out", "/proc/x/r.csv"], "is not writable"),
         (["run", "galerkin", "paper-fig6", "--field-points", "3", "--out", "x.csv"], ".npz"),
-        (["run", "galerkin", "paper-fig6", "--t-end", "0.001", "--out", "x.csv"], "output.t_end"),
+        (["run", "galerkin", "paper-fig6", "--t-end", "0.001", "--out", "x.csv"], "--t-end: "),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(args, key, capsys, tmp_path, monkeypatch):

@@ -266,15 +266,15 @@ def test_broken_engine_is_one_line(monkeypatch, capsys, tmp_path):
 @pytest.mark.parametrize(
     ("args", "key"),
     [
-        (["run", "galerkin", "paper-fig6", "--time-step", "1e-9"], "galerkin.time_step"),
-        (["run", "galerkin", "paper-fig6", "--t-end", "1e12"], "output.t_end"),
-        (["run", "galerkin", "paper-fig6", "--dt", "100", "--t-end", "6.5"], "output"),
-        (["run", "lumped", "paper-fig6", "--dt", "100", "--t-end", "6.5"], "output"),
+        (["run", "galerkin", "paper-fig6", "--time-step", "1e-9"], "--time-step"),
+        (["run", "galerkin", "paper-fig6", "--t-end", "1e12"], "--t-end"),
+        (["run", "galerkin", "paper-fig6", "--dt", "100", "--t-end", "6.5"], "--t-end"),
+        (["run", "lumped", "paper-fig6", "--dt", "100", "--t-end", "6.5"], "--t-end"),
     ],
 )
 def test_runs_too_big_or_too_short_are_refused_before_allocating(tmp_path, capsys, args, key):
     assert main([*args, "--out", str(tmp_path / "r.csv")]) == 2
-    assert f"'{key}" in one_line(capsys.readouterr().err)
+    assert f"error: {key}: " in one_line(capsys.readouterr().err)
 
 
 # --- 7. one rule per value ----------------------------------------------------------------
@@ -283,8 +283,11 @@ def test_runs_too_big_or_too_short_are_refused_before_allocating(tmp_path, capsy
 @pytest.mark.parametrize(
     ("args", "message"),
     [
-        (["validate", "paper-fig6", "--modes", "0"], "galerkin.modes"),
-        (["run", "galerkin", "paper-fig6", "--modes", "0", "--out", "x.csv"], "galerkin.modes"),
+        (["validate", "paper-fig6", "--modes", "0"], "--modes: must be a positive integer"),
+        (
+            ["run", "galerkin", "paper-fig6", "--modes", "0", "--out", "x.csv"],
+            "--modes: must be a positive integer",
+        ),
         (["validate", "paper-fig6", "--perturb", "lumped:validate.t_start=100"], "comparison"),
         (["freqs", "paper-fig6", "--length", "1e300"], "outside what the model"),
     ],

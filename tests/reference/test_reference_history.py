@@ -109,6 +109,29 @@ def test_quasi_static_baseline_is_refused_for_a_total_quantity(tmp_path, write_m
             np.zeros(5),
             "key 'reference.channel[0].unit': unknown unit 'furlongz'",
         ),
+        # issue 28: pint evaluates a unit; these were internal errors (exit 1) or took 10 s
+        (
+            {"unit": '__import__("os")'},
+            None,
+            np.arange(5.0),
+            np.zeros(5),
+            "key 'reference.channel[0].unit': unknown unit '__import__(\"os\")'",
+        ),
+        (
+            {"unit": "1/0*m"},
+            None,
+            np.arange(5.0),
+            np.zeros(5),
+            "key 'reference.channel[0].unit': unknown unit '1/0*m'",
+        ),
+        (
+            {"unit": "m" * 40_000},
+            None,
+            np.arange(5.0),
+            np.zeros(5),
+            "key 'reference.channel[0].unit': unit 'mmmmmmmmmmmmmmmmmmmm...' is 40000 "
+            "characters long; at most 64",
+        ),
         (
             {},
             None,

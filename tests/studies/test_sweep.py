@@ -292,6 +292,39 @@ def test_interrupt_keeps_finished_rows_then_resume_finishes(faulty, tmp_path, ca
     assert "1 run, 4 already done" in capsys.readouterr().out
 
 
+def test_workers_are_bounded_by_the_cores_and_the_cases(tmp_path, capsys):
+    """Issue 28, item 15: --workers 3000 forked 3000 workers (2,462 processes, 6.5 GB)
+    for a handful of cases; --workers with --scheduler was silently ignored."""
+    from hoist.studies.sweep.executors import cores, local_workers
+
+    assert local_workers(3000, 2) == min(cores(), 2)
+    assert local_workers(None, 1) == 1 and local_workers(0, 5) == 0
+    spec = write_spec(tmp_path, SHORT + '[grid]\n"rope.damping" = [0.005, 0.01]\n')
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "o"), "--workers", "3000"]) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert first == (
+        f"sweep {spec}: 2 galerkin cases on {min(cores(), 2)} local worker processes "
+        f"(--workers 3000: at most one per core, {cores()}, and per run, 2)"
+    )
+    both = ["--workers", "2", "--scheduler", "tcp://127.0.0.1:1"]
+    assert main(["sweep", str(spec), "--out", str(tmp_path / "d"), *both]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and "give one of them" in captured.err
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+def test_a_full_disk_names_the_table(tmp_path, capsys):
+    """Issue 28: a full disk during a sweep was "cannot write (standard output)"; the
+    table is written through a descriptor, which names no file. /dev/full stands in."""
+    spec = write_spec(tmp_path, SHORT + '[grid]\n"rope.damping" = [0.005]\n')
+    table = tmp_path / "o" / "sweep.csv"
+    table.parent.mkdir()
+    table.symlink_to("/dev/full")
+    assert main(["sweep", str(spec), "--out", str(table.parent), "--workers", "0"]) == 1
+    err = capsys.readouterr().err
+    assert err == f"hoist: error: cannot write '{table}': No space left on device\n"
+
+
 @pytest.mark.parametrize(
     "text, key, reason",
     [

@@ -3,6 +3,9 @@ indices (Ishigami), and a propagated standard deviation against its closed form.
 
 from __future__ import annotations
 
+import time
+import warnings
+
 import numpy as np
 import pytest
 from scipy import integrate
@@ -68,6 +71,52 @@ def test_bad_inputs_are_refused_by_key(entry, settings, key, reason):
     assert info.value.key == f"uncertainty.{key}"
 
 
+@pytest.mark.parametrize(
+    ("motion", "key", "reason"),
+    [
+        ("table", "motion.initial_length", '[motion] kind = "table" does not read it'),
+        ("table", "motion.travel", '[motion] kind = "table" does not read it'),
+        ("trapezoid", "motion.jerk", '[motion] kind = "trapezoid" does not read it'),
+        ("trapezoid", "motion.smoothing", '[motion] kind = "trapezoid" does not read it'),
+        ("trapezoid", "rope.breaking_load", "the scenario does not set it"),
+    ],
+)
+def test_an_input_the_run_does_not_read_is_refused(tmp_path, motion, key, reason):
+    """Issue 28, item 8: the drive log's own start and travel replaced every sample's
+    (std 0, exit 0); a key of another motion kind was an internal error or ran alike."""
+    data = load_scenario("paper-fig6").to_dict()
+    if motion == "table":
+        log = tmp_path / "log.csv"
+        log.write_text("t,l\n" + "".join(f"{t},{100.0 + t}\n" for t in range(6)))
+        data["motion"] = {"kind": "table", "file": str(log)}
+    spread = {"distribution": "normal", "relative_std": 0.05}
+    data["uncertainty"] = {"samples": 4, "method": "lhs", "input": [{"key": key, **spread}]}
+    with pytest.raises(ScenarioError) as info:
+        scenario_from_dict(data)
+    assert info.value.key == "uncertainty.input[0].key"
+    assert info.value.reason.startswith(f"'{key}' does not change this run: {reason}")
+
+
+@pytest.mark.parametrize(
+    ("settings", "reason"),
+    [
+        ({"samples": 1_000_000, "method": "lhs"}, "1000000 runs; at most 10000"),
+        (
+            {"samples": 4096, "method": "saltelli"},
+            "4096 samples x (2 draws + 2) is 16384 runs with method 'saltelli'; at most 10000",
+        ),
+    ],
+)
+def test_a_study_too_large_is_refused_before_its_design(settings, reason):
+    """Issue 28, item 15: samples = 1000000 (then the maximum) built no design, gave no
+    estimate and ran nothing for minutes; the runs are counted from the table."""
+    started = time.perf_counter()
+    with pytest.raises(ScenarioError) as info:
+        with_inputs(EA_NORMAL, UNIFORM_MU, **settings)
+    assert (info.value.key, info.value.reason) == ("uncertainty.samples", reason)
+    assert time.perf_counter() - started < 2.0
+
+
 def test_truncated_normal_stays_positive_and_says_so():
     s = with_inputs({**EA_NORMAL, "key": "conveyance.mass", "relative_std": 0.4, "truncate": True})
     design = make_design(s)
@@ -129,6 +178,14 @@ def test_distributions_have_the_declared_moments():
 
 
 # --- the statistics -------------------------------------------------------------------
+
+
+def test_band_of_one_run_has_no_spread_and_warns_nothing():
+    """One completed sample gave numpy's RuntimeWarning lines on standard error."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        one = band(np.array([[1.0, 2.0, 3.0]]))
+    assert np.array_equal(one.mean, [1.0, 2.0, 3.0]) and np.isnan(one.std).all()
 
 
 def test_band_and_summary_of_known_samples():

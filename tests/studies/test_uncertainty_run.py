@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 import pytest
+import tomli_w
 
 from hoist.cli import main
 from hoist.cli import uncertainty as uncertainty_command
@@ -174,3 +175,51 @@ def test_command_runs_and_refuses_bad_input(inputs_file, tmp_path, capsys):
     code = main(["uncertainty", "paper-fig6", "--out", str(tmp_path / "none")])
     err = capsys.readouterr().err.strip()
     assert code == 2 and "no [uncertainty] table" in err
+
+
+def test_failed_samples_are_rows_not_a_crash(inputs_file, tmp_path, capsys):
+    """Issue 28: any failed sample ended hoist uncertainty with KeyError:
+    'peak_sheave_tension' (its row lacked the scalar outputs); now exit 1, each failed
+    sample a row and a line, no bands drawn from no sample."""
+    out = tmp_path / "run"
+    args = ["uncertainty", "paper-fig6", "--uncertainty", str(inputs_file), "--out", str(out)]
+    code = main([*args, "--t-end", "1.0", "--workers", "0", "--timeout", "1e-9"])
+    captured = capsys.readouterr()
+    assert code == 1 and captured.err == ""
+    assert "0 ok, 20 failed of 20 runs" in captured.out
+    assert "  sample 0: timed out after" in captured.out
+    path = out / "samples.csv"
+    rows = SweepTable(path, uncertainty_command._header(path)).read()
+    assert len(rows) == 20 and all(r["status"] == "error" for r in rows)
+    assert all(r["peak_sheave_tension"] == "" for r in rows)
+    summary = json.loads((out / "summary.json").read_text())
+    assert (summary["completed"], summary["failed"]) == (0, 20)
+    assert not (out / "bands.png").exists()
+
+
+def test_an_input_the_run_does_not_read_is_refused_before_any_run(tmp_path, capsys):
+    """Issue 28, item 8, on the command line: exit 2, one line naming the file and the
+    key, and no output folder."""
+    log = tmp_path / "log.csv"
+    log.write_text("t,l\n" + "".join(f"{t},{100.0 + t}\n" for t in range(6)))
+    data = load_scenario("paper-fig6").to_dict()
+    data["motion"] = {"kind": "table", "file": str(log)}
+    scenario = tmp_path / "log.toml"
+    scenario.write_text(tomli_w.dumps(data) + INPUTS.replace("rope.damping", "motion.travel"))
+    assert main(["uncertainty", str(scenario), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"hoist: error: {scenario}: key 'uncertainty.input[1].key': ")
+    assert len(err.splitlines()) == 1 and not (tmp_path / "out").exists()
+
+
+def test_workers_are_bounded_by_the_cores_and_the_samples(inputs_file, tmp_path, capsys):
+    """Issue 28, item 15: --workers 3000 forked 3000 workers for 20 samples."""
+    from hoist.studies.sweep.executors import cores
+
+    args = ["uncertainty", "paper-fig6", "--uncertainty", str(inputs_file), "--t-end", "0.5"]
+    assert main([*args, "--out", str(tmp_path / "o"), "--workers", "3000", "--no-plots"]) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert first == (
+        f"uncertainty paper-fig6: galerkin on {min(cores(), 20)} local worker processes "
+        f"(--workers 3000: at most one per core, {cores()}, and per run, 20)"
+    )

@@ -72,7 +72,7 @@ from hoist.core.scenario.settings import (
 )
 from hoist.core.scenario.system import GRAVITY, Conveyance, Lever, Rope
 from hoist.core.scenario.uncertainty import (
-    MAX_UNCERTAINTY_SAMPLES,
+    MAX_UNCERTAINTY_RUNS,
     SAMPLING_METHODS,
     UNCERTAIN_SECTIONS,
     UncertainInput,
@@ -88,7 +88,7 @@ __all__ = [
     "GRAVITY",
     "MAX_MODES",
     "MAX_SAMPLES",
-    "MAX_UNCERTAINTY_SAMPLES",
+    "MAX_UNCERTAINTY_RUNS",
     "REFERENCE",
     "REFERENCE_PAIRS",
     "REFERENCE_PAIR_OF",

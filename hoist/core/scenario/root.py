@@ -87,7 +87,7 @@ class Scenario(Section):
                 f"{self.output.dt:g} s is longer than the run ({self.t_end:g} s); a result "
                 "needs at least two samples",
             )
-        if samples > MAX_SAMPLES:
+        if not samples <= MAX_SAMPLES:  # an extreme motion's duration may be inf or nan
             given = self.output.t_end is not None
             raise ScenarioError(
                 "output.t_end" if given else "motion",

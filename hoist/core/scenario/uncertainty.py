@@ -22,8 +22,10 @@ SAMPLING_METHODS = {
 #: the tables whose numbers are physical inputs a [[uncertainty.input]] may name; the
 #: solver and comparison settings are numerical (their effect is the convergence study's)
 UNCERTAIN_SECTIONS = ("", "rope", "conveyance", "lever", "motion")
-#: samples x inputs beyond which a study is certainly a mistake (each sample is a run)
-MAX_UNCERTAINTY_SAMPLES = 1_000_000
+#: runs a study may have: each is a scenario, a row of samples.csv and a file of its
+#: channels, and the bands hold every run's channels at once (10,000 runs of 2001 band
+#: points take 1.6 GB), as a sweep's cases
+MAX_UNCERTAINTY_RUNS = 10_000
 
 
 def _is_power_of_two(n: int) -> bool:
@@ -190,10 +192,12 @@ class Uncertainty(Section):
 
     samples: int = setting(
         "integer",
-        "Base sample count (runs: this many; with saltelli this x (draws + 2))",
+        "Base sample count (runs: this many; with saltelli this x (draws + 2), which the "
+        "maximum bounds too)",
         256,
         bound="positive",
-        maximum=MAX_UNCERTAINTY_SAMPLES,
+        maximum=MAX_UNCERTAINTY_RUNS,
+        too_large="{value!r} runs; at most {maximum}",
     )
     method: str = setting("string", "Sampling design", "sobol", choices=SAMPLING_METHODS)
     seed: int = setting(
@@ -213,6 +217,12 @@ class Uncertainty(Section):
                 f"must be a power of 2 with method {self.method!r} (got {self.samples}: "
                 f"{below} or {2 * below})",
             )
+        if self.runs > MAX_UNCERTAINTY_RUNS:
+            raise ScenarioError(
+                self.key_of("samples"),
+                f"{self.samples} samples x ({len(self.names)} draws + 2) is {self.runs} runs "
+                f"with method 'saltelli'; at most {MAX_UNCERTAINTY_RUNS}",
+            )
         seen = {}
         for item in self.inputs:
             if item.name in seen:
@@ -220,6 +230,11 @@ class Uncertainty(Section):
                     item.key_of("key"), f"'{item.name}' is already input[{seen[item.name]}]"
                 )
             seen[item.name] = item.index
+
+    @property
+    def runs(self) -> int:
+        """Runs of the design (known before it is drawn)."""
+        return self.samples * (len(self.names) + 2 if self.method == "saltelli" else 1)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -236,7 +251,10 @@ def uncertain_key(where: str, dotted: str, scenario: Section):
     Raises
     ------
     ScenarioError
-        Naming ``where``, when ``dotted`` is no number of :data:`UNCERTAIN_SECTIONS`.
+        Naming ``where``, when ``dotted`` is no number of :data:`UNCERTAIN_SECTIONS`, or
+        one that the run does not read: a key of another ``kind`` of its table (the
+        ``initial_length`` of a drive log, which the log gives) or an optional key the
+        scenario leaves out.
     """
     keys = uncertain_keys(type(scenario))
     if dotted not in keys:
@@ -251,7 +269,21 @@ def uncertain_key(where: str, dotted: str, scenario: Section):
         )
     section, _, name = dotted.rpartition(".")
     table = getattr(scenario, section) if section else scenario
-    return keys[dotted], getattr(table, name)
+    declared_setting, nominal = keys[dotted], getattr(table, name)
+    kind = getattr(table, "kind", None)
+    # a value the run does not read would give samples that all run alike
+    if not declared_setting.applies(kind):
+        raise ScenarioError(
+            where,
+            f"'{dotted}' does not change this run: [{section}] kind = \"{kind}\" does not "
+            f"read it (a key of kind {', '.join(f'{k!r}' for k in declared_setting.kinds)} "
+            "only)",
+        )
+    if nominal is None:
+        raise ScenarioError(
+            where, f"'{dotted}' does not change this run: the scenario does not set it"
+        )
+    return declared_setting, nominal
 
 
 def uncertain_keys(root: type[Section]) -> dict[str, Any]:

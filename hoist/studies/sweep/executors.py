@@ -134,6 +134,37 @@ class _DaskPool:
         self._client.close()
 
 
+def cores() -> int:
+    """The processors this process may run on (its CPU affinity where the system has one)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
+
+
+def local_workers(requested: int | None, runs: int, scheduler: str | None = None) -> int:
+    """The local worker processes for ``runs`` runs: ``requested`` (None: one per core;
+    0: none, the runs go in this process), at most one per core and one per run (more
+    would only wait, each a process with its own memory); 0 with a Dask ``scheduler``,
+    whose cluster has workers of its own.
+
+    Raises
+    ------
+    HoistError
+        For a negative ``requested``, or one given with a ``scheduler``.
+    """
+    if requested is not None and requested < 0:
+        raise HoistError(f"--workers: must be 0 or more (got {requested})")
+    if scheduler and requested is not None:
+        raise HoistError(
+            f"--workers {requested} and --scheduler {scheduler}: the Dask cluster's own "
+            "workers run the cases; give one of them"
+        )
+    if requested == 0 or scheduler:
+        return 0
+    return max(1, min(cores(), runs, cores() if requested is None else requested))
+
+
 @contextlib.contextmanager
 def executor(workers: int, scheduler: str | None) -> Iterator:
     if scheduler:

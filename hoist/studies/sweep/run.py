@@ -10,7 +10,6 @@ one of :mod:`hoist.studies.sweep.executors`. The heat map is drawn by the caller
 from __future__ import annotations
 
 import importlib
-import os
 import time
 from collections import deque
 from collections.abc import Callable
@@ -28,7 +27,7 @@ from hoist.core.interrupt import stop_requests
 from hoist.core.models import MODEL_INFO
 from hoist.core.results import TimeHistory
 from hoist.core.scenario import Scenario
-from hoist.studies.sweep.executors import executor
+from hoist.studies.sweep.executors import executor, local_workers
 from hoist.studies.sweep.identity import case_id, spec_identity
 from hoist.studies.sweep.spec import Case, SweepSpec, load_sweep
 from hoist.studies.sweep.table import SweepTable, error_row
@@ -241,8 +240,8 @@ def run_sweep(
     out : str or Path
         Output folder, created if needed.
     workers : int, optional
-        Local worker processes (default: one per core); 0 runs the cases in this
-        process, one after the other.
+        Local worker processes (default: one per core; at most one per core and one per
+        case); 0 runs the cases in this process, one after the other.
     scheduler : str, optional
         Address of a dask.distributed scheduler (``tcp://host:8786``) to run the cases
         on instead; every worker needs this package installed.
@@ -307,9 +306,7 @@ def run_cases(
     (default: :func:`case_id` of its values). Returns every row now in the table, in the
     order of ``cases``, and the number of cases run. Raises as :func:`run_sweep`.
     """
-    workers = (os.cpu_count() or 1) if workers is None else workers
-    if workers < 0:
-        raise HoistError(f"--workers: must be 0 or more (got {workers})")
+    workers = local_workers(workers, len(cases), scheduler)
     if time_limit is not None and not time_limit > 0.0:
         raise HoistError(f"--timeout: must be positive (got {time_limit:g})")
     with stop_requests():
@@ -341,7 +338,7 @@ def run_cases(
                 # imported before the workers fork, so that they do not each import it
                 importlib.import_module(MODEL_INFO[model].module)
                 if todo:
-                    with executor(workers, scheduler) as pool:
+                    with executor(min(workers, len(todo)), scheduler) as pool:
                         _schedule(pool, todo, model, time_limit, record, task)
         finally:
             table.close()

@@ -120,14 +120,21 @@ class SweepTable:
             if self.identity is not None:
                 record = {"spec_sha256": identity_hash(self.identity), "identity": self.identity}
                 write_text(sidecar_path(self.path), json.dumps(record, indent=1))
-                os.write(self._fd, f"{HEADER_PREFIX}{record['spec_sha256']}\n".encode())
+                self._append(f"{HEADER_PREFIX}{record['spec_sha256']}\n")
             self._write(self.columns)
         return rows
 
     def _write(self, cells) -> None:
         buffer = io.StringIO()
         csv.writer(buffer, lineterminator="\n").writerow(cells)
-        os.write(self._fd, buffer.getvalue().encode("utf-8"))
+        self._append(buffer.getvalue())
+
+    def _append(self, line: str) -> None:
+        try:
+            os.write(self._fd, line.encode("utf-8"))
+        except OSError as exc:
+            # a write to a descriptor names no file (a full disk was "standard output")
+            raise OSError(exc.errno, exc.strerror, str(self.path)) from None
 
     def append(self, row: dict[str, str]) -> None:
         self._write([row[c] for c in self.columns])

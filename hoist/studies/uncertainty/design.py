@@ -107,6 +107,19 @@ def applied(scenario: Scenario, values: dict) -> Scenario:
     return scenario
 
 
+def uncertainty_of(scenario: Scenario) -> Uncertainty:
+    """The ``[uncertainty]`` table of ``scenario``.
+
+    Raises
+    ------
+    ScenarioError
+        When the scenario has none.
+    """
+    if scenario.uncertainty is None:
+        raise ScenarioError("uncertainty", "missing: the scenario has no [uncertainty] table")
+    return scenario.uncertainty
+
+
 def make_design(scenario: Scenario, settings: Uncertainty | None = None) -> Design:
     """The design of ``settings`` (default: the scenario's own ``[uncertainty]``).
 
@@ -119,9 +132,7 @@ def make_design(scenario: Scenario, settings: Uncertainty | None = None) -> Desi
     ScenarioError
         No ``[uncertainty]``, or an input that can make the scenario invalid.
     """
-    settings = settings or scenario.uncertainty
-    if settings is None:
-        raise ScenarioError("uncertainty", "missing: the scenario has no [uncertainty] table")
+    settings = settings or uncertainty_of(scenario)
     nominal = scenario.replace(None, uncertainty=None)
     unit = unit_points(settings.method, settings.samples, len(settings.names), settings.seed)
     values, truncated, column = {}, [], 0
@@ -152,4 +163,4 @@ def make_design(scenario: Scenario, settings: Uncertainty | None = None) -> Desi
     return Design(nominal, settings, unit, values, tuple(truncated))
 
 
-__all__ = ["Design", "applied", "make_design", "unit_points"]
+__all__ = ["Design", "applied", "make_design", "uncertainty_of", "unit_points"]

@@ -34,6 +34,7 @@ from hoist.core.channels import COMPARED_CHANNELS
 from hoist.core.errors import HoistError, SimulationError
 from hoist.core.files import atomic_open, atomic_paths, check_writable_folder, write_text
 from hoist.core.scenario import Scenario
+from hoist.studies.sweep.executors import local_workers
 from hoist.studies.sweep.identity import scenario_identity
 from hoist.studies.sweep.run import run_case, run_cases
 from hoist.studies.sweep.spec import Case
@@ -156,7 +157,6 @@ def run_uncertainty(
     design = make_design(scenario)
     out = check_writable_folder(out, "--out")
     keys = tuple(design.values)
-    cases = [Case(i, design.sample(i), design.scenario(i)) for i in range(design.runs)]
     columns = ("case", *keys, *RESULT_COLUMNS, *EXTRA_COLUMNS)
     # the scenario (its [uncertainty] included) and the model: a resume with other
     # distributions, seed or base case is refused, not mixed into these samples
@@ -165,13 +165,18 @@ def run_uncertainty(
         raise HoistError(f"--out: {table.path} exists; pass --resume to continue, or remove it")
     started = time.perf_counter()
     nominal = _nominal(design, model, out / "nominal.npz", resume)
-    report(cost_estimate(design.runs, nominal["wall_time_s"], _slots(workers, scheduler)))
+    slots = None if scheduler else local_workers(workers, design.runs)
+    report(cost_estimate(design.runs, nominal["wall_time_s"], slots))
+    # built after the estimate: each sample's scenario is checked as a file's
+    cases = [Case(i, design.sample(i), design.scenario(i)) for i in range(design.runs)]
     runs = out / "runs"
     runs.mkdir(parents=True, exist_ok=True)
 
     def keep(case: Case, result: dict) -> None:
         arrays = result.pop("bands", None)
-        if arrays is not None:
+        if arrays is None:  # a failed sample: no outputs, and no file
+            result.update(dict.fromkeys(EXTRA_COLUMNS, ""))
+        else:
             _save(runs / f"case-{case.index:05d}.npz", arrays)
 
     rows, ran = run_cases(
@@ -193,7 +198,7 @@ def run_uncertainty(
     _write_bands(out / "bands.csv", found.pop("_bands"), nominal)
     found["wall_time_s"] = time.perf_counter() - started
     write_text(out / "summary.json", json.dumps(found, indent=2, allow_nan=True) + "\n")
-    if plots:
+    if plots and found["completed"]:  # no band without a completed sample
         from hoist.studies.uncertainty.plots import write_bands_plot, write_sensitivity_plot
 
         write_bands_plot(read_bands(out / "bands.csv"), out / "bands.png", design.nominal.name)
@@ -202,14 +207,6 @@ def run_uncertainty(
     return UncertaintyResult(
         out, rows, ran, design.runs - ran, found, time.perf_counter() - started
     )
-
-
-def _slots(workers: int | None, scheduler: str | None) -> int | None:
-    import os
-
-    if scheduler:
-        return None
-    return (os.cpu_count() or 1) if workers is None else workers
 
 
 def _nominal(design: Design, model: str, path: Path, resume: bool) -> dict:

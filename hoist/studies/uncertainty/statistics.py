@@ -78,7 +78,9 @@ def band(runs: np.ndarray) -> Band:
     """
     runs = np.asarray(runs, dtype=float)
     low, high = np.percentile(runs, INTERVAL, axis=0)
-    return Band(runs.mean(axis=0), runs.std(axis=0, ddof=1), low, high)
+    # one run has no spread to estimate (numpy would warn and give NaN)
+    std = runs.std(axis=0, ddof=1) if len(runs) > 1 else np.full(runs.shape[1], np.nan)
+    return Band(runs.mean(axis=0), std, low, high)
 
 
 def summary(values) -> dict[str, float]:
