@@ -428,7 +428,8 @@ def not_regular(path: Path) -> str:
 
 
 def _file_type(mode: int) -> str:
-    """ "" for a regular file, else what the file is instead ("is a folder, ...")."""
+    """What the file of stat mode ``mode`` is instead of a regular file ("is a folder,
+    not a regular file"), or "" for a regular file."""
     if stat.S_ISREG(mode):
         return ""
     what = next((name for test, name in _FILE_TYPES if test(mode)), "a special file")

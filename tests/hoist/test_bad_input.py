@@ -20,11 +20,6 @@ def one_line(err: str) -> str:
     return lines[0]
 
 
-def write(path, scenario) -> str:
-    path.write_text(scenario.to_toml())
-    return str(path)
-
-
 @pytest.mark.parametrize("command", ["validate", "uncertainty", "run"])
 def test_a_link_loop_as_out_is_refused_before_the_run(short, tmp_path, fake_runs, capsys, command):
     """Was "internal error: RuntimeError: Symlink loop" after the whole validation (exit
@@ -142,10 +137,12 @@ def test_suite_errors_name_the_case(short, tmp_path, fake_runs, capsys, case, me
 def test_python_warnings_are_one_line_each(tmp_path):
     """numpy's RuntimeWarning came as two raw lines (the warning and the source line);
     a travel of 1e300 m overflows the trapezoid's end phase on a short run."""
-    scenario = load_scenario("paper-fig6").replace("output", t_end=0.5)
-    path = write(tmp_path / "far.toml", scenario.replace("motion", travel=1e300))
+    data = load_scenario("paper-fig6").to_dict()  # edited as data: checking it warns
+    data["output"]["t_end"], data["motion"]["travel"] = 0.5, 1e300
+    path = tmp_path / "far.toml"
+    path.write_text(tomli_w.dumps(data))
     done = subprocess.run(
-        [sys.executable, "-m", "hoist", "run", "galerkin", path, "--out", str(tmp_path / "r.csv")],
+        [sys.executable, "-m", "hoist", "run", "galerkin", str(path), "--out", str(path) + ".csv"],
         capture_output=True,
         text=True,
         timeout=120,

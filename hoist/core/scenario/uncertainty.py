@@ -24,7 +24,7 @@ SAMPLING_METHODS = {
 UNCERTAIN_SECTIONS = ("", "rope", "conveyance", "lever", "motion")
 #: runs a study may have: each is a scenario, a row of samples.csv and a file of its
 #: channels, and the bands hold every run's channels at once (10,000 runs of 2001 band
-#: points take 1.6 GB), as a sweep's cases
+#: points take 1.3 GB), as a sweep's cases
 MAX_UNCERTAINTY_RUNS = 10_000
 
 
@@ -217,7 +217,7 @@ class Uncertainty(Section):
                 f"must be a power of 2 with method {self.method!r} (got {self.samples}: "
                 f"{below} or {2 * below})",
             )
-        if self.runs > MAX_UNCERTAINTY_RUNS:
+        if self.runs > MAX_UNCERTAINTY_RUNS:  # saltelli's: samples alone are declared so
             raise ScenarioError(
                 self.key_of("samples"),
                 f"{self.samples} samples x ({len(self.names)} draws + 2) is {self.runs} runs "

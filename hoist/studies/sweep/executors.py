@@ -162,7 +162,8 @@ def local_workers(requested: int | None, runs: int, scheduler: str | None = None
         )
     if requested == 0 or scheduler:
         return 0
-    return max(1, min(cores(), runs, cores() if requested is None else requested))
+    bound = min(cores(), runs)
+    return max(1, bound if requested is None else min(requested, bound))
 
 
 @contextlib.contextmanager
