@@ -111,9 +111,14 @@ def main(argv: list[str] | None = None) -> int:
                 file=sys.stderr,
             )
             return EXIT_FAILED
-        with interrupt.stop_requests():
+        # called as the program (no argv): from the verdict to the process's exit, a
+        # stop signal changes nothing (see interrupt.stop_requests)
+        with interrupt.stop_requests(through_exit=argv is None):
             code = args.func(args)
             sys.stdout.flush()  # a full disk or a closed pipe shows here, not at exit
+            if code < 128:
+                # a stop whose raise the interpreter dropped: no exit 0 after it
+                interrupt.check()
         return code
     except interrupt.Interrupted as stop:
         print(f"hoist: {stop}; stopped without a verdict", file=sys.stderr)

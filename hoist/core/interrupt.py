@@ -11,6 +11,7 @@ polls :func:`requested` between steps and stops cleanly.
 from __future__ import annotations
 
 import signal
+import sys
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -84,7 +85,7 @@ def check() -> None:
 
 
 @contextmanager
-def _handling(handler) -> Iterator[None]:
+def _handling(handler, through_exit: bool = False) -> Iterator[None]:
     if threading.current_thread() is not threading.main_thread():
         yield  # signal handlers can only be installed from the main thread
         return
@@ -93,12 +94,26 @@ def _handling(handler) -> Iterator[None]:
         yield
     finally:
         for s, h in previous.items():
-            signal.signal(s, h)
+            signal.signal(s, signal.SIG_IGN if through_exit and _settled else h)
 
 
 @contextmanager
-def stop_requests() -> Iterator[None]:
-    """Within the block, SIGINT, SIGTERM and SIGHUP raise :class:`Interrupted`."""
+def stop_requests(through_exit: bool = False) -> Iterator[None]:
+    """Within the block, SIGINT, SIGTERM and SIGHUP raise :class:`Interrupted`.
+
+    Where the interpreter cannot raise (a signal handled inside a finalizer or a fork
+    callback: "Exception ignored ..." and a traceback, and the run went on), the raise
+    is dropped without a word: the request stays recorded and the next :func:`check`
+    stops the run.
+
+    Parameters
+    ----------
+    through_exit : bool
+        The block is the whole program (``hoist`` on the command line): once the
+        verdict is settled (:func:`settle`), the stop signals stay ignored after the
+        block, through the interpreter's exit, so that a signal then cannot turn an exit
+        code that agrees with the verdict files into 130, 143 or 129.
+    """
 
     def handler(signum, frame):
         if _settled:
@@ -107,8 +122,18 @@ def stop_requests() -> Iterator[None]:
             _received.append(signum)
         raise Interrupted(signum)
 
-    with _handling(handler):
-        yield
+    report = sys.unraisablehook
+
+    def unraisable(info) -> None:
+        if not isinstance(info.exc_value, Interrupted):
+            report(info)
+
+    sys.unraisablehook = unraisable
+    try:
+        with _handling(handler, through_exit):
+            yield
+    finally:
+        sys.unraisablehook = report
 
 
 class StopFlag:

@@ -20,6 +20,7 @@ from collections.abc import Iterator
 from concurrent.futures import Future
 from concurrent.futures.process import ProcessPoolExecutor
 
+from hoist.core import interrupt
 from hoist.core.errors import HoistError
 
 
@@ -67,10 +68,12 @@ def _exit_with_parent(parent: int) -> None:
 
 
 def _worker_setup(parent: int) -> None:
-    # Ctrl-C reaches the whole process group: the parent handles it and stops the
-    # workers, so a worker must not turn it into a failed case
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    # Ctrl-C and a hang-up reach the whole process group: the parent handles them and
+    # stops the workers, so a worker must neither turn them into a failed case nor die
+    # of them with a traceback (it inherited the parent's handlers with the fork);
+    # SIGTERM ends a worker, as the pool's own clean-up expects
+    for signum in interrupt.STOP_SIGNALS:
+        signal.signal(signum, signal.SIG_DFL if signum == signal.SIGTERM else signal.SIG_IGN)
     _exit_with_parent(parent)
 
 
@@ -85,7 +88,14 @@ class _LocalPool:
         return ProcessPoolExecutor(self.slots, initializer=_worker_setup, initargs=(os.getpid(),))
 
     def submit(self, fn, /, *args):
-        return self._pool.submit(fn, *args)
+        # a worker may be forked here: a stop signal raising inside the fork's callbacks
+        # is dropped by the interpreter with a traceback (and the run went on), and the
+        # child must not get a raising handler before _worker_setup; the stop is only
+        # recorded meanwhile, and raised once the pool is consistent
+        with interrupt.deferred():
+            future = self._pool.submit(fn, *args)
+        interrupt.check()
+        return future
 
     def abandon(self) -> bool:
         """Kill every worker (their running cases are lost) and start fresh ones."""
@@ -94,13 +104,15 @@ class _LocalPool:
         return True
 
     def close(self, kill: bool) -> None:
-        if kill:
-            # the pool's own process table: ProcessPoolExecutor (before Python 3.14) has
-            # no public way to stop a worker in the middle of a task
-            for process in dict(getattr(self._pool, "_processes", None) or {}).values():
-                with contextlib.suppress(OSError):
-                    process.kill()
-        self._pool.shutdown(wait=True, cancel_futures=True)
+        # a second Ctrl-C must not stop the shutdown half-way (workers left as zombies)
+        with interrupt.deferred():
+            if kill:
+                # the pool's own process table: ProcessPoolExecutor (before Python 3.14)
+                # has no public way to stop a worker in the middle of a task
+                for process in dict(getattr(self._pool, "_processes", None) or {}).values():
+                    with contextlib.suppress(OSError):
+                        process.kill()
+            self._pool.shutdown(wait=True, cancel_futures=True)
 
 
 class _DaskPool:
@@ -144,5 +156,8 @@ def executor(workers: int, scheduler: str | None) -> Iterator:
         yield pool
     except BaseException:
         pool.close(kill=True)
+        # a stop that broke the pool (its workers got the signal too) is the stop
+        interrupt.check()
         raise
     pool.close(kill=False)
+    interrupt.check()
