@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 
 from hoist.core import interrupt
 from hoist.core.errors import HoistError, ScenarioError, SimulationError
-from hoist.core.files import atomic_open, safe_name, staged_folder
+from hoist.core.files import atomic_open, hold_folder, safe_name, staged_folder
 from hoist.core.overrides import perturbed
 from hoist.core.scenario import load_scenario
 from hoist.core.schema import Section, bind, read_toml, setting
@@ -216,7 +216,21 @@ def write_summary(outcomes: list[CaseOutcome], path: Path) -> Path:
 
 
 def run_case(case: SuiteCase, out: Path, report: bool = True) -> CaseOutcome:
-    """Validate one case, writing results and (with ``report``) the PDF into ``out/name``."""
+    """Validate one case, writing results and (with ``report``) the PDF into ``out/name``.
+
+    The case's folder is held while the case runs (:func:`~hoist.core.files.hold_folder`:
+    a ``hoist validate`` into it meanwhile is refused, and what a killed run left beside
+    it is cleared) and replaced as a whole when the case ends
+    (:func:`~hoist.core.files.staged_folder`); an interrupt adds the partial results to
+    it and changes nothing else.
+    """
+    folder = Path(out) / case.name
+    with hold_folder(folder, "--out"):
+        return _run_case(case, folder, report)
+
+
+def _run_case(case: SuiteCase, folder: Path, report: bool) -> CaseOutcome:
+    """:func:`run_case` in the held ``folder``."""
     from hoist.validate.outputs.exports import keep_interrupted, write_results
     from hoist.validate.runner import validate_scenario
     from hoist.validate.settings import compared_scenario
@@ -224,7 +238,6 @@ def run_case(case: SuiteCase, out: Path, report: bool = True) -> CaseOutcome:
     start = time.perf_counter()
     original = load_scenario(case.scenario)
     scenario = compared_scenario(original)
-    folder = Path(out) / case.name
     reference = None
     if case.reference is not None:
         from hoist.reference import as_reference

@@ -16,6 +16,7 @@ from hoist.core.errors import HoistError
 from hoist.core.files import (
     check_replaceable_folder,
     check_writable_folder,
+    hold_folder,
     refuse_overwriting_inputs,
     run_inputs,
 )
@@ -26,7 +27,7 @@ from hoist.core.scenario import load_scenario
 def suite_command(args) -> int:
     """Handler of ``hoist suite``."""
     from hoist.validate.outputs.ci import CIFiles
-    from hoist.validate.suite import load_suite, run_case, suite_path, write_summary
+    from hoist.validate.suite import load_suite, suite_path
 
     if args.file is not None and args.tier is not None:
         raise HoistError(
@@ -42,6 +43,18 @@ def suite_command(args) -> int:
         *(p for c in suite.cases for p in run_inputs(load_scenario(c.scenario), c.scenario)),
     ]
     refuse_overwriting_inputs([f for f in (ci.junit, ci.json) if f is not None], inputs, "output")
+    summary = args.out / f"suite-{suite.path.stem}.csv"
+    with hold_folder(args.out, "--out"):
+        # the verdicts of an earlier run go now: a stopped run leaves none of them
+        ci.clear()
+        summary.unlink(missing_ok=True)
+        return _run_suite(suite, args, ci, summary)
+
+
+def _run_suite(suite, args, ci, summary: Path) -> int:
+    """Run the cases of ``suite`` into ``args.out``, then write the verdict files."""
+    from hoist.validate.suite import run_case, write_summary
+
     print(f"suite {suite.path} ({len(suite.cases)} cases): {suite.description}", flush=True)
     outcomes = []
     started = time.perf_counter()
@@ -50,9 +63,7 @@ def suite_command(args) -> int:
             outcome = run_case(case, args.out, report=not args.no_report)
         except interrupt.Interrupted:
             if outcomes:
-                kept = write_summary(
-                    outcomes, partial_path(args.out / f"suite-{suite.path.stem}.csv")
-                )
+                kept = write_summary(outcomes, partial_path(summary))
                 print(f"hoist: kept the summary of the finished cases in {kept}", file=sys.stderr)
             print(
                 f"interrupted in case {case.name} after {len(outcomes)} of "
@@ -72,8 +83,7 @@ def suite_command(args) -> int:
         )
     # the verdict files last; from here a signal changes nothing
     interrupt.settle()
-    summary = write_summary(outcomes, args.out / f"suite-{suite.path.stem}.csv")
-    print(f"summary: {summary}", flush=True)
+    print(f"summary: {write_summary(outcomes, summary)}", flush=True)
     wall = time.perf_counter() - started
     for path in ci.write(outcomes, "suite", str(suite.path), wall):
         print(f"wrote {path}", flush=True)

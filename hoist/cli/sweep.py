@@ -13,6 +13,7 @@ import os
 from pathlib import Path
 
 from hoist.cli.options import executor_options, resume_options
+from hoist.core.files import hold_folder
 from hoist.core.interrupt import Interrupted
 
 #: failed cases listed at the end of a sweep (all of them are in sweep.csv)
@@ -51,28 +52,29 @@ def sweep_command(args: argparse.Namespace) -> int:
     if args.scheduler:
         where = f"the Dask scheduler {args.scheduler}"
     print(f"sweep {args.spec}: {len(spec.cases)} {spec.model} cases on {where}", flush=True)
-    try:
-        summary = run_sweep(
-            spec,
-            args.out,
-            workers=workers,
-            scheduler=args.scheduler,
-            resume=args.resume,
-            time_limit=args.timeout or None,
-        )
-    except Interrupted as exc:
-        kept = len(SweepTable(args.out / "sweep.csv", spec.columns).read())
-        print(
-            f"hoist: sweep interrupted by {exc.signal_name}: {kept} of {len(spec.cases)} "
-            f"rows kept in {args.out / 'sweep.csv'}; --resume runs the rest",
-            flush=True,
-        )
-        return exc.exit_code
-    picture = None
-    if spec.heat_map is not None and not args.no_heat_map:
-        from hoist.studies.sweep.heatmap import write_heat_map
+    with hold_folder(args.out, "--out"):
+        try:
+            summary = run_sweep(
+                spec,
+                args.out,
+                workers=workers,
+                scheduler=args.scheduler,
+                resume=args.resume,
+                time_limit=args.timeout or None,
+            )
+        except Interrupted as exc:
+            kept = len(SweepTable(args.out / "sweep.csv", spec.columns).read())
+            print(
+                f"hoist: sweep interrupted by {exc.signal_name}: {kept} of {len(spec.cases)} "
+                f"rows kept in {args.out / 'sweep.csv'}; --resume runs the rest",
+                flush=True,
+            )
+            return exc.exit_code
+        picture = None
+        if spec.heat_map is not None and not args.no_heat_map:
+            from hoist.studies.sweep.heatmap import write_heat_map
 
-        picture = write_heat_map(spec, summary.rows, args.out / "heatmap.png")
+            picture = write_heat_map(spec, summary.rows, args.out / "heatmap.png")
     rate = summary.ran / summary.wall_time_s if summary.wall_time_s > 0 else float("nan")
     failed, warned = summary.failed, summary.warned
     ok = len(summary.rows) - len(failed) - len(warned)

@@ -20,6 +20,7 @@ from hoist.cli.options import (
     uncertainty_option,
 )
 from hoist.core.errors import EXIT_FAILED, EXIT_OK
+from hoist.core.files import hold_folder
 from hoist.core.interrupt import Interrupted
 from hoist.core.models import MODELS
 
@@ -75,17 +76,18 @@ def uncertainty_command(args: argparse.Namespace) -> int:
         where = f"the Dask scheduler {args.scheduler}"
     print(f"uncertainty {scenario.name}: {args.model} on {where}", flush=True)
     try:
-        result = run_uncertainty(
-            scenario,
-            args.out,
-            model=args.model,
-            workers=args.workers,
-            scheduler=args.scheduler,
-            resume=args.resume,
-            time_limit=args.timeout or None,
-            plots=not args.no_plots,
-            report=lambda line: print(f"cost estimate: {line}", flush=True),
-        )
+        with hold_folder(args.out, "--out"):
+            result = run_uncertainty(
+                scenario,
+                args.out,
+                model=args.model,
+                workers=args.workers,
+                scheduler=args.scheduler,
+                resume=args.resume,
+                time_limit=args.timeout or None,
+                plots=not args.no_plots,
+                report=lambda line: print(f"cost estimate: {line}", flush=True),
+            )
     except Interrupted as exc:
         path = args.out / "samples.csv"
         kept = len(SweepTable(path, _header(path)).read()) if path.is_file() else 0

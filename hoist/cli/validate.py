@@ -8,6 +8,7 @@ which :func:`hoist.cli.main` prints as one line with exit code 2.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import itertools
 import sys
 import time
@@ -20,6 +21,8 @@ from hoist.core.files import (
     check_replaceable_folder,
     check_writable_file,
     check_writable_folder,
+    hold_folder,
+    record_outputs,
     refuse_overwriting_inputs,
     run_inputs,
     safe_name,
@@ -45,6 +48,13 @@ def refuse_inputs_in(folder: Path, inputs, option: str) -> None:
 
 def validate_command(args) -> int:
     """Handler of ``hoist validate``."""
+    with contextlib.ExitStack() as held:
+        return _validate(args, held)
+
+
+def _validate(args, held: contextlib.ExitStack) -> int:
+    """``hoist validate``: the checks, then (holding the output folder on ``held``, until
+    the command returns) the runs and the outputs."""
     from hoist.validate.outputs.ci import CIFiles, validation_outcome
     from hoist.validate.outputs.exports import keep_interrupted, write_results
     from hoist.validate.outputs.terminal import terminal_lines
@@ -102,6 +112,15 @@ def validate_command(args) -> int:
         tuple(args.perturb),
         args.reference,
     )
+    held.enter_context(hold_folder(out, "--out"))
+    ci.clear()
+
+    def write_verdict(outcome) -> None:
+        written = ci.write([outcome], "validate", args.scenario, outcome.wall_time_s)
+        record_outputs(out, written)  # named inside the folder: a later run may replace it
+        for path in written:
+            print(f"wrote {path}", flush=True)
+
     started = time.perf_counter()
     try:
         v = validate_scenario(
@@ -119,9 +138,7 @@ def validate_command(args) -> int:
         print(f"ERROR: a model run failed: {exc}", file=sys.stderr)
         wall = time.perf_counter() - started
         interrupt.settle()
-        outcome = validation_outcome(case, None, wall, f"run failed: {exc}")
-        for path in ci.write([outcome], "validate", args.scenario, wall):
-            print(f"wrote {path}", flush=True)
+        write_verdict(validation_outcome(case, None, wall, f"run failed: {exc}"))
         return 1
     except interrupt.Interrupted as stop:
         for path in keep_interrupted(stop, out, f".{args.format}"):
@@ -150,10 +167,7 @@ def validate_command(args) -> int:
     )
     # the verdict files last, after everything else; from here a signal changes nothing
     interrupt.settle()
-    wall = time.perf_counter() - started
-    outcome = validation_outcome(case, v, wall)
-    for path in ci.write([outcome], "validate", args.scenario, wall):
-        print(f"wrote {path}", flush=True)
+    write_verdict(validation_outcome(case, v, time.perf_counter() - started))
     if v.partial:
         print("FAIL: a result is partial (the run stopped early)", file=sys.stderr)
         return 1

@@ -1,13 +1,18 @@
-"""Writing output files safely: atomic replacement, safe file names, writable folders.
+"""Writing output files safely: atomic replacement, safe file names, writable folders,
+output folders held by one run and replaced as a whole.
 
 Every output is written to a temporary file in the destination folder and renamed into
 place, so a failed or killed run leaves the earlier file untouched; a name taken from a
-scenario or suite file becomes a file name only through :func:`safe_name`.
+scenario or suite file becomes a file name only through :func:`safe_name`. A run holds
+its output folder (:func:`hold_folder`), a folder replaced as a whole is staged beside
+it and swapped in (:func:`staged_folder`), and only a folder whose every entry a run
+wrote is replaced (:func:`check_replaceable_folder`).
 """
 
 from __future__ import annotations
 
 import ctypes
+import json
 import os
 import re
 import secrets
@@ -193,35 +198,87 @@ def check_writable_file(path: str | Path, option: str) -> Path:
     return path
 
 
-#: the file a staged folder carries, so that a later run knows it may replace the folder
+#: the record a run keeps in each output folder it writes: every entry (file or folder,
+#: as a path relative to the folder) that runs wrote there. A folder is replaced as a
+#: whole only when its record lists everything it holds: what a user put there is never
+#: deleted.
 FOLDER_MARK = ".hoist-outputs"
-#: names of files an earlier run (before :data:`FOLDER_MARK`) left in its folder
-_OUTPUT_NAME = re.compile(r"[^/]+\.(csv|tsv|json|npz|pdf|png|toml|xml)")
 #: renameat2's flag that swaps two paths in one step (Linux 3.15; else two renames)
 _RENAME_EXCHANGE = 2
 _AT_FDCWD = -100
 
 
+def _listed(folder: Path) -> set[str]:
+    """The entries the record of ``folder`` lists (none when it has no readable one)."""
+    try:
+        record = json.loads((folder / FOLDER_MARK).read_text(encoding="utf-8"))
+        return set(record["entries"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return set()
+
+
+def _entries(folder: Path) -> Iterator[str]:
+    """Every entry under ``folder`` as a relative POSIX path, each folder before what it
+    holds (links are entries, never followed)."""
+    for root, dirs, files in os.walk(folder):
+        dirs.sort()
+        for name in sorted([*dirs, *files]):
+            yield (Path(root) / name).relative_to(folder).as_posix()
+
+
+def _foreign_entry(folder: Path) -> str | None:
+    """The first entry of ``folder`` that its record does not list: no run wrote it."""
+    listed = _listed(folder) | {FOLDER_MARK}
+    return next((entry for entry in _entries(folder) if entry not in listed), None)
+
+
+def _write_record(folder: Path, entries) -> None:
+    entries = sorted(set(entries) - {FOLDER_MARK})
+    text = json.dumps({"written_by": "hoist", "entries": entries}, indent=1)
+    write_text(folder / FOLDER_MARK, text + "\n")
+
+
+def record_outputs(folder: str | Path, paths) -> None:
+    """Add ``paths`` (those inside ``folder``; others are ignored) to the record of what
+    runs wrote there, for outputs written into a folder outside :func:`staged_folder`
+    (the partial results of an interrupted run, verdict files named inside it)."""
+    folder = Path(folder).resolve()
+    added = set()
+    for path in paths:
+        try:
+            relative = Path(path).resolve().relative_to(folder)
+        except ValueError:
+            continue
+        added.update(p.as_posix() for p in [relative, *relative.parents][:-1])
+    if added:
+        _write_record(folder, _listed(folder) | added)
+
+
 def check_replaceable_folder(folder: str | Path, option: str) -> Path:
     """Refuse, before any run, an output folder that a run replaced as a whole would
-    lose other files with: it must be missing, empty, one a run staged
-    (:func:`staged_folder`) or hold only files named like outputs.
+    lose files with: it must be missing, empty, or hold only what runs wrote there (the
+    entries its :data:`FOLDER_MARK` lists). A user's own files (a thesis table, a
+    notebook or a folder added to a report folder) are never deleted: the run is
+    refused, and the message names one.
 
     Raises
     ------
     HoistError
-        Naming ``option`` and the first entry that is not an output.
+        Naming ``option``, the folder and the first entry no run wrote.
     """
     folder = check_writable_folder(folder, option)
-    if not folder.is_dir() or (folder / FOLDER_MARK).is_file():
+    foreign = _foreign_entry(folder)
+    if foreign is None:
         return folder
-    for entry in sorted(folder.iterdir()):
-        if not (entry.is_file() and _OUTPUT_NAME.fullmatch(entry.name)):
-            raise HoistError(
-                f"{option} '{folder}': holds '{entry.name}', which no run wrote; the folder "
-                "is replaced as a whole when the run ends: choose a new or empty folder"
-            )
-    return folder
+    record = f"its {FOLDER_MARK} does not list it"
+    if (folder / FOLDER_MARK).is_file() and not _listed(folder):
+        # the mark of an earlier version, which listed nothing: its files cannot be told
+        # from the user's
+        record = f"its {FOLDER_MARK} is an older hoist's, which lists nothing: remove the folder"
+    raise HoistError(
+        f"{option} '{folder}': holds '{foreign}', which no run wrote ({record}); the "
+        "folder is replaced as a whole when the run ends: choose a new or empty folder"
+    )
 
 
 def _exchange(a: Path, b: Path) -> bool:
@@ -240,21 +297,40 @@ def staged_folder(folder: str | Path) -> Iterator[Path]:
     when the block succeeds; ``folder`` changes as a whole, or (on an error, a signal or
     a kill) not at all.
 
-    The staged folder is hidden (``.NAME.0123abcd.staging``) beside ``folder``, on the
-    same file system; the swap is one ``renameat2`` exchange where Linux has it, else two
-    renames with the stop signals held off between them. The earlier folder is then
-    removed. A staged folder carries :data:`FOLDER_MARK`, which lets the next run
-    replace it (:func:`check_replaceable_folder`).
+    The caller holds ``folder`` (:func:`hold_folder`) and has checked it
+    (:func:`check_replaceable_folder`). The staged folder is hidden
+    (``.NAME.0123abcd.staging``) beside ``folder``, on the same file system, and gets
+    the record of what it holds (:data:`FOLDER_MARK`); the swap is one ``renameat2``
+    exchange where Linux has it, else two renames, with the stop signals held off. The
+    earlier folder is then removed; what a kill leaves is cleared by the next
+    :func:`hold_folder`.
+
+    Raises
+    ------
+    HoistError
+        If the folder cannot be written, or an entry no run wrote was put in it while
+        the run ran: the folder is then left as it is and the new outputs are kept
+        beside it as ``NAME.new-0123abcd``.
     """
     from hoist.core import interrupt
 
     folder = Path(folder).resolve()  # a link to a folder: the folder it names is replaced
-    stage = folder.with_name(f".{folder.name}.{secrets.token_hex(4)}.staging")
+    token = secrets.token_hex(4)
+    stage = folder.with_name(f".{folder.name}.{token}.staging")
     try:
         stage.mkdir(parents=True)
-        (stage / FOLDER_MARK).write_text("outputs of one hoist run, replaced by the next\n")
         yield stage
+        _write_record(stage, _entries(stage))
         with interrupt.deferred():
+            foreign = _foreign_entry(folder)
+            if foreign is not None:
+                kept = folder.with_name(f"{folder.name}.new-{token}")
+                os.rename(stage, kept)
+                raise HoistError(
+                    f"'{folder}': '{foreign}' was put in it during the run, and no run "
+                    f"wrote it: the folder is left as it is; this run's outputs are in "
+                    f"'{kept}'"
+                )
             if folder.is_dir() and _exchange(stage, folder):
                 pass  # stage now holds the earlier folder
             elif folder.is_dir():
@@ -269,6 +345,82 @@ def staged_folder(folder: str | Path) -> Iterator[Path]:
     finally:
         shutil.rmtree(stage, ignore_errors=True)
     interrupt.check()
+
+
+def _clear_left_by_a_kill(folder: Path) -> None:
+    """Remove the staged folders a killed run left beside ``folder``; after a kill
+    between the two renames of a swap (no ``renameat2``), put the earlier folder back."""
+    left = re.compile(rf"\.{re.escape(folder.name)}\.[0-9a-f]{{8}}\.(staging|old)")
+    for entry in sorted(folder.parent.iterdir()):
+        if not (left.fullmatch(entry.name) and entry.is_dir() and not entry.is_symlink()):
+            continue
+        if entry.suffix == ".old" and not folder.exists():
+            os.rename(entry, folder)
+        else:
+            shutil.rmtree(entry, ignore_errors=True)
+
+
+def _lock(path: Path, option: str, shown: Path) -> int:
+    """The descriptor of the lock file ``path``, locked (``flock``) and holding this
+    process's id."""
+    import fcntl
+
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.read(fd, 64).decode(errors="replace").strip() or "unknown"
+            os.close(fd)
+            raise HoistError(
+                f"{option} '{shown}': in use by another hoist run (process {holder}; lock "
+                f"'{path}'): wait for it to end, or choose another folder"
+            ) from None
+        except OSError:
+            os.close(fd)
+            raise
+        try:
+            if os.path.samestat(os.fstat(fd), os.stat(path)):
+                break
+        except FileNotFoundError:
+            pass
+        os.close(fd)  # its holder removed it between the open and the lock: lock anew
+    os.ftruncate(fd, 0)
+    os.write(fd, f"{os.getpid()}\n".encode())
+    return fd
+
+
+@contextmanager
+def hold_folder(folder: str | Path, option: str) -> Iterator[Path]:
+    """Hold the output folder ``folder`` for this run: another run that would write it
+    meanwhile is refused.
+
+    The lock is the file ``.NAME.lock`` beside the folder (the folder itself may be
+    swapped whole, :func:`staged_folder`), holding the process id and locked with
+    ``flock``, which the kernel releases when the process ends, however it ends: a lock
+    file a killed run left (its process gone) is taken over. Holding the folder, a run
+    clears what a killed one left beside it (:func:`staged_folder`'s hidden folders).
+    The lock file is removed when the block ends.
+
+    Raises
+    ------
+    HoistError
+        Naming ``option``, the folder and the process that holds it, or why the folder
+        cannot be written (:func:`check_writable_folder`) or locked.
+    """
+    real = check_writable_folder(folder, option).resolve()
+    lock = real.with_name(f".{real.name}.lock")
+    try:
+        lock.parent.mkdir(parents=True, exist_ok=True)
+        fd = _lock(lock, option, Path(folder))
+    except OSError as exc:
+        raise HoistError(f"{option} '{folder}': cannot be locked ({exc.strerror or exc})") from None
+    try:
+        _clear_left_by_a_kill(real)
+        yield Path(folder)
+    finally:
+        lock.unlink(missing_ok=True)
+        os.close(fd)
 
 
 def staged_path(path: str | Path, folder: Path, stage: Path) -> Path:

@@ -1,9 +1,10 @@
 """The ``--junit FILE`` and ``--json FILE`` outputs of ``hoist validate`` and ``hoist suite``.
 
 The paths are checked when the command starts, before any model runs (a long suite is
-not lost to a typo), and each file is written atomically: a temporary file in the same
-folder, then :func:`os.replace`, so that a CI never reads half a file and an interrupted
-run leaves the previous file intact.
+not lost to a typo); the files an earlier run left there are removed when the runs start
+(:meth:`CIFiles.clear`), and each file is written last, atomically: a temporary file in
+the same folder, then :func:`os.replace`, so that a CI never reads half a file, and a run
+that stops before its verdict leaves no verdict file, not the previous one.
 """
 
 from __future__ import annotations
@@ -57,6 +58,15 @@ class CIFiles:
         if junit and summary and junit.resolve() == summary.resolve():
             raise HoistError(f"--json '{summary}': names the same file as --junit")
         return cls(junit, summary)
+
+    def clear(self) -> None:
+        """Remove the files an earlier run left at these paths, as a run starts (after
+        its checks): they are written last, so a run killed or failed before its verdict
+        then leaves none, never the earlier run's verdict (a CI step reading the file
+        after a killed rerun saw the old ``as_expected: true``)."""
+        for path in (self.junit, self.json):
+            if path is not None:
+                path.unlink(missing_ok=True)
 
     def write(
         self, outcomes: list[CaseOutcome], command: str, source: str, wall_time_s: float

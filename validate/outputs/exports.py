@@ -8,8 +8,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hoist.core.files import atomic_open, write_text
-from hoist.core.results import partial_path
+from hoist.core.files import atomic_open, record_outputs, write_text
+from hoist.core.results import partial_path, sidecar_path
 from hoist.validate.convergence import STUDIED, ConvergenceStudy
 from hoist.validate.gate import write_metric_table
 
@@ -80,7 +80,9 @@ def write_convergence_table(study: ConvergenceStudy, path: Path) -> Path:
 
 def keep_interrupted(stop, out: Path, suffix: str = ".csv") -> list[Path]:
     """Write what an interrupted validation finished, each marked partial, beside the
-    folder's complete exports (``MODEL.partial.csv``), which stay untouched.
+    folder's complete exports (``MODEL.partial.csv``), which stay untouched; the files
+    are added to the folder's record of what runs wrote
+    (:func:`~hoist.core.files.record_outputs`), so that a later run may replace it.
 
     Parameters
     ----------
@@ -103,6 +105,7 @@ def keep_interrupted(stop, out: Path, suffix: str = ".csv") -> list[Path]:
     for model, history in finished.items():
         history.meta.update(partial=True, stop_reason="interrupted")
         written.append(history.save(partial_path(out / f"{model}{suffix}")))
+    record_outputs(out, [*written, *map(sidecar_path, written)])
     return written
 
 
