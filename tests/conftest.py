@@ -8,6 +8,9 @@ fail the run instead of hiding its tests behind skips.
 
 import importlib.util
 import os
+import subprocess
+import sys
+from contextlib import contextmanager
 
 import pytest
 
@@ -32,3 +35,37 @@ def _no_stop_request_left_over():
     interrupt.reset()
     yield
     interrupt.reset()
+
+
+#: a process holding the output folder argv[1] (as a run does) until its stdin closes
+_HOLDER = (
+    "import sys\n"
+    "from hoist.core.files import hold_folder\n"
+    "with hold_folder(sys.argv[1], '--out'):\n"
+    "    print('held', flush=True)\n"
+    "    sys.stdin.read()\n"
+)
+
+
+@pytest.fixture
+def held_elsewhere():
+    """``with held_elsewhere(folder) as holder``: ``folder`` held by another process (a
+    :class:`subprocess.Popen`, its id ``holder.pid``) for the block."""
+
+    @contextmanager
+    def hold(folder):
+        holder = subprocess.Popen(
+            [sys.executable, "-c", _HOLDER, str(folder)],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        try:
+            assert holder.stdout.readline() == "held\n"
+            yield holder
+        finally:
+            if holder.poll() is None:
+                holder.stdin.close()
+            holder.wait(timeout=30)
+
+    return hold

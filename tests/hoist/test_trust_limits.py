@@ -263,6 +263,7 @@ def test_repeated_interrupts_keep_one_partial_file_per_output(tmp_path, quick):
         args = ["validate", str(tmp_path / "s6.toml"), "--no-report", "--out", str(out)]
         assert main(args) == 130
     assert sorted(p.name for p in out.iterdir()) == [
+        ".hoist-outputs",  # the record that runs wrote them: the next run may replace them
         "galerkin.partial.csv",
         "galerkin.partial.csv.json",
     ]
