@@ -351,5 +351,6 @@ def test_a_stored_run_is_held_to_the_comparisons_nyquist_rule(runs, near, capsys
     )
     assert code == 2
     line = one_line(capsys.readouterr().err)
-    assert "'excitation[0].frequency': 0.5 Hz is above 0.1 Hz" in line
-    assert "galerkin.time_step = 0.005 s" in line
+    # the stored run's own step, 2 ms: 0.001 of its Nyquist frequency 250 Hz
+    assert "'excitation[0].frequency': 0.5 Hz is above 0.25 Hz" in line
+    assert "galerkin.time_step = 0.002 s" in line
