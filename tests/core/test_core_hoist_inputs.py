@@ -557,7 +557,7 @@ def test_a_drive_log_too_large_is_refused_before_parsing(fig6_text, tmp_path, ca
     """A 113 MB drive log (5e6 rows) took 436 s and 2.5 GB, then was blamed on
     excitation[0]: it is refused at once, naming motion.file (the file's size; a file of
     short rows by its count, here below a lowered limit)."""
-    from hoist.core import motion
+    from hoist.core.motion import tables
 
     monkeypatch.chdir(tmp_path)
     with (tmp_path / "log.csv").open("w") as fh:
@@ -567,6 +567,6 @@ def test_a_drive_log_too_large_is_refused_before_parsing(fig6_text, tmp_path, ca
     refused(
         text, "motion.file", "log.csv is 108 MiB; a table may have at most 64 MiB", tmp_path, capsys
     )
-    monkeypatch.setattr(motion, "MAX_TABLE_ROWS", 3)
+    monkeypatch.setattr(tables, "MAX_TABLE_ROWS", 3)
     (tmp_path / "log.csv").write_text(GOOD_LOG)
     refused(text, "motion.file", "log.csv has 6 rows; at most 3: thin it", tmp_path, capsys)
