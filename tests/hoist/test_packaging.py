@@ -52,7 +52,7 @@ def test_wheel_has_one_top_level_package(wheel):
         "hoist/core/presets/paper-fig6.toml",
         "hoist/validate/suites/ci.toml",
         "hoist/cli/__init__.py",
-        "hoist/validate/outputs/report.py",
+        "hoist/validate/outputs/report/__init__.py",
     ):
         assert module in names, f"{module} missing from {wheel.name}"
 
