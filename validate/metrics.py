@@ -549,6 +549,40 @@ def compare(
     return compare_pair(results[ref], results[oth], scenario, (ref, oth), channels)
 
 
+def _aligned(reference: TimeHistory, other: TimeHistory, scenario: Scenario, channels):
+    """The comparison grid and both results' ``channels`` prepared on it (see
+    :func:`compare_pair`)."""
+    settings = scenario.validate
+    grid = common_grid(reference.t, other.t)
+    keep = grid >= settings.t_start - 1e-9
+    if keep.sum() < 3:
+        raise HoistError(
+            f"validate.t_start = {settings.t_start:g} s leaves nothing of the overlap "
+            f"{grid[0]:g} to {grid[-1]:g} s"
+        )
+    ref, oth = (
+        {k: v[keep] for k, v in prepare(res, grid, scenario, settings.lowpass_hz, channels).items()}
+        for res in (reference, other)
+    )
+    return grid[keep], ref, oth
+
+
+def metric_values(
+    reference: TimeHistory,
+    other: TimeHistory,
+    scenario: Scenario,
+    wanted: tuple[tuple[str, str], ...],
+) -> dict[tuple[str, str], float]:
+    """The values of the (channel, metric) pairs ``wanted`` only, as :func:`compare_pair`
+    computes them: for a quantity evaluated many times (the study's levels), where the
+    costly metrics (ISO 18571's warping) of the other channels are not needed."""
+    channels = tuple(dict.fromkeys(ch for ch, _ in wanted))
+    t, ref, oth = _aligned(reference, other, scenario, channels)
+    window = scenario.validate.window_s
+    pairs = {ch: SignalPair(t, ref[ch], oth[ch], window) for ch in channels}
+    return {(ch, m): COMPUTATIONS[m].compute(pairs[ch]) for ch, m in wanted}
+
+
 def compare_pair(
     reference: TimeHistory,
     other: TimeHistory,
@@ -576,19 +610,8 @@ def compare_pair(
         If the results do not overlap in time or the cut-off exceeds the Nyquist frequency.
     """
     settings = scenario.validate
-    grid = common_grid(reference.t, other.t)
-    keep = grid >= settings.t_start - 1e-9
-    if keep.sum() < 3:
-        raise HoistError(
-            f"validate.t_start = {settings.t_start:g} s leaves nothing of the overlap "
-            f"{grid[0]:g} to {grid[-1]:g} s"
-        )
     channels = shared_channels(reference, other) if channels is None else channels
-    ref, oth = (
-        {k: v[keep] for k, v in prepare(res, grid, scenario, settings.lowpass_hz, channels).items()}
-        for res in (reference, other)
-    )
-    t = grid[keep]
+    t, ref, oth = _aligned(reference, other, scenario, channels)
     metrics = {ch: channel_metrics(ch, t, ref[ch], oth[ch], settings.window_s) for ch in channels}
     return Comparison(
         t=t,

@@ -263,7 +263,7 @@ def assess(scenario, histories: dict, comparison, gates, study, stepped: list[di
         _distance,
         quantity_uncertainties,
     )
-    from hoist.validate.metrics import compare
+    from hoist.validate.metrics import compare, metric_values
 
     reference = comparison.reference_model
     simulation = comparison.other_model
@@ -275,8 +275,9 @@ def assess(scenario, histories: dict, comparison, gates, study, stepped: list[di
     def evaluate(model: str, history) -> dict[str, float]:
         """Every stated quantity with ``model``'s run replaced by ``history``."""
         runs = {**{m: histories[m] for m in (simulation, reference)}, model: history}
-        c = compare(runs, scenario, (reference, simulation))
-        found = {f"{g.channel} {g.metric}": c.value(g.channel, g.metric) for g in gated}
+        wanted = tuple(dict.fromkeys((g.channel, g.metric) for g in gated))
+        values = metric_values(runs[reference], runs[simulation], scenario, wanted)
+        found = {f"{ch} {m}": value for (ch, m), value in values.items()}
         outputs = {m: nominal[m] for m in nominal}
         outputs[model] = scalar_outputs(history, scenario)
         found |= {n: outputs[simulation][n] - outputs[reference][n] for n in nominal[simulation]}

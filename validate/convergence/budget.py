@@ -121,6 +121,22 @@ class Budget:
         """The distance lies within the sum (True while a term is missing: not judged)."""
         return not self.complete or bool(self.distance <= self.total)
 
+    def headline(self) -> str:
+        """The verdict in a few words, for a title page: the relation of the distance to
+        the numerical terms, the largest term, and the converged difference."""
+        if not self.complete:
+            return f"not judged: no estimate of {', '.join(self.missing)}"
+        relation = "within" if self.holds else "EXCEEDS"
+        found = (
+            f"{self.distance_label} {percent(self.distance)} {relation} "
+            f"{percent(self.total)} ({self.dominant} largest)"
+        )
+        form = self.model_form
+        if form is not None and form.estimated:
+            found += f"; converged difference {percent(form.difference)} +- "
+            found += f"{percent(form.uncertainty)}" + (" (LARGER)" if form.significant else "")
+        return found
+
     def verdict(self) -> str:
         """One sentence: within or not, and the dominant term."""
         parts = ", ".join(

@@ -32,7 +32,7 @@ def title_page(plt, v: Validation):
     if v.convergence is not None:
         status.append("convergence: " + v.convergence.headline())
         if v.convergence.budget is not None:
-            status.append("error budget: " + v.convergence.budget.verdict())
+            status.append("error budget: " + v.convergence.budget.headline())
     else:
         status.append("convergence study not run: the numerical uncertainties are not estimated")
     status.append(
