@@ -20,7 +20,7 @@ from hoist.core.scenario import (
     Scenario,
     load_scenario,
 )
-from hoist.core.schema import Section, read_toml, setting
+from hoist.core.schema import Section, read_toml, reader, setting
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -68,7 +68,7 @@ def test_unreadable_and_missing_input_files(name, tmp_path, monkeypatch):
     def refuse(*args, **kwargs):
         raise PermissionError(13, "Permission denied")
 
-    monkeypatch.setattr(schema.os, "open", refuse)  # root reads any file: fake a refusal
+    monkeypatch.setattr(reader.os, "open", refuse)  # root reads any file: fake a refusal
     with pytest.raises(ScenarioError, match="in.toml: cannot be read \\(Permission denied\\)"):
         read_toml(path, INPUT_FILES[name].root, name)
 

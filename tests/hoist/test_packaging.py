@@ -49,6 +49,7 @@ def test_wheel_has_one_top_level_package(wheel):
         "hoist/validate/runner.py",
         "hoist/studies/sweep/run.py",
         "hoist/core/scenario/__init__.py",
+        "hoist/core/schema/__init__.py",
         "hoist/core/presets/paper-fig6.toml",
         "hoist/validate/suites/ci.toml",
         "hoist/cli/__init__.py",

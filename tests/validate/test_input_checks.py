@@ -9,11 +9,11 @@ import tomli_w
 
 from hoist.cli import suite as suite_command
 from hoist.cli import validate as validate_command
-from hoist.core import schema
 from hoist.core.errors import HoistError, ScenarioError, SimulationError
 from hoist.core.provenance import run_record
 from hoist.core.results import TimeHistory
 from hoist.core.scenario import ComparedLumped, load_scenario
+from hoist.core.schema import reader
 from hoist.validate.runner import validate_scenario
 from hoist.validate.settings import check_settings, compared_scenario
 from hoist.validate.suite import SuiteCase, load_suite, run_case
@@ -354,7 +354,7 @@ def test_old_compared_keys_still_read_with_a_note(stored, capsys, monkeypatch):
     new = {**data, "validate": {**data["validate"], **tables}}
     (stored / "old.toml").write_text(tomli_w.dumps(old))
     (stored / "new.toml").write_text(tomli_w.dumps(new))
-    monkeypatch.setattr(schema, "_NOTED", set())
+    monkeypatch.setattr(reader, "_NOTED", set())
     capsys.readouterr()
     from_old = load_scenario(stored / "old.toml")
     notes = capsys.readouterr().err
