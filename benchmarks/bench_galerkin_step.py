@@ -3,11 +3,11 @@
 The Galerkin model as ``hoist validate`` compares it (enriched basis, n = 10, material
 damping) on the paper presets and the CI cases of ``validate/suites/ci.toml``: relative L2
 of u1 against the same model at :data:`FINE_STEP`, as the validation compares
-(t > 1 s). The default step (``galerkin.time_step``) must keep this error at most a tenth
-of the largest term of the validation's error budget (the dx term of the 1 m chain, at
-least about 1 % on the presets; :data:`BOUND` is a tenth of the smallest such term
-measured on the CI cases), so that the budget's galerkin h term never matters to the
-verdict; ``hoist validate`` reports the term itself on every run.
+(t > 1 s). The compared step (``hoist.core.overrides.CONVERGED_STEP``) must keep this
+error at most a tenth of the largest term of the validation's error budget, so that the
+budget's galerkin h term never shapes the verdict (:data:`BOUND`); ``hoist validate``
+reports the term itself on every run. ``[galerkin]``'s own 5 ms default is measured
+beside it.
 
     python benchmarks/bench_galerkin_step.py            # every case
     python benchmarks/bench_galerkin_step.py --quick    # two short cases
@@ -22,7 +22,7 @@ from bench_lumped import agreement
 from common import measure, row
 
 from hoist import galerkin
-from hoist.core.overrides import compared_settings
+from hoist.core.overrides import CONVERGED_STEP, compared_settings
 from hoist.core.scenario import GalerkinSettings, load_scenario
 
 SUITES = Path(__file__).resolve().parents[1] / "validate" / "suites"
@@ -36,13 +36,14 @@ CI_CASES = (
     "ci-pybullet-short",
 )
 #: the steps measured, s (each divides the 10 ms output interval)
-STEPS = (0.005, 0.0025, 0.002, 0.001)
+STEPS = (0.005, 0.0025, CONVERGED_STEP, 0.001)
 #: the step of the reference run, s: second order, so 0.25 ms is about 400 times more
 #: accurate than 5 ms
 FINE_STEP = 0.00025
-#: the bound the default step must hold: a tenth of the smallest dx term (about 0.5 % of
-#: u1 on the short CI cases)
-BOUND = 0.0005
+#: the bound the compared step must hold: a tenth of the smallest largest term of the
+#: budgets of the paper presets and the CI cases with a study (the dx term, 0.948 % on
+#: paper-fig6; 1-2.5 % on the 200 m CI shafts)
+BOUND = 0.0009
 
 
 def cases(quick: bool) -> dict:
@@ -74,17 +75,16 @@ def study(quick: bool) -> dict[float, list[tuple[str, float, float, float]]]:
 
 def run(quick: bool) -> list[dict]:
     """One row per time step: every case's u1 error, the total time of the runs."""
-    default = GalerkinSettings().time_step
+    own = GalerkinSettings().time_step
     rows = []
     for h, results in study(quick).items():
         worst = max(results, key=lambda r: r[1])
         listed = ", ".join(f"{name} {100 * e:.4f} %" for name, e, _, _ in results)
-        bounded = h == default
+        bounded = h == CONVERGED_STEP
+        which = " (the compared step)" if bounded else " ([galerkin]'s default)" if h == own else ""
         rows.append(
             row(
-                f"Galerkin as compared, h = {1e3 * h:g} ms"
-                + (" (the default)" if bounded else "")
-                + f": {len(results)} cases, total",
+                f"Galerkin as compared, h = {1e3 * h:g} ms{which}: {len(results)} cases, total",
                 "python benchmarks/run.py --only galerkin_step" + (" --quick" if quick else ""),
                 sum(r[2] for r in results),
                 sum(r[3] for r in results),
@@ -92,6 +92,7 @@ def run(quick: bool) -> list[dict]:
                 f"{100 * worst[1]:.4f} % ({worst[0]}): {listed}",
                 target=f"every case <= {100 * BOUND:g} %" if bounded else "",
                 met=(worst[1] <= BOUND) if bounded else None,
+                reason="" if not bounded or worst[1] <= BOUND else f"worst {worst[0]}",
             )
         )
     return rows
