@@ -14,25 +14,13 @@ smaller is the default of whole segments (``lumped.time_step``), the exact top's
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from bench_lumped import agreement
-from common import converged_galerkin, measure, row
+from common import converged_galerkin, measure, presets_and_ci_cases, row
 
 from hoist import lumped
-from hoist.core.scenario import LumpedSettings, load_scenario
+from hoist.core.scenario import LumpedSettings
 
-SUITES = Path(__file__).resolve().parents[1] / "validate" / "suites"
-PRESETS = ("paper-fig6", "paper-fig7", "paper-fig9", "paper-fig13", "paper-fig14")
-#: the scenarios of the CI tier (the PyBullet one run here on Exudyn)
-CI_CASES = (
-    "ci-fig6-first-passage",
-    "ci-short-lowering",
-    "ci-short-asymmetric",
-    "ci-short-hoisting",
-    "ci-short-s-curve",
-    "ci-pybullet-short",
-)
 #: the time steps compared, s: the defaults of whole segments and of the exact top
 STEPS = (LumpedSettings().time_step, LumpedSettings().exudyn.exact_time_step)
 #: the bound the exact top's default step must hold
@@ -42,14 +30,7 @@ SEGMENT_LENGTH = 10.0
 
 def cases(quick: bool) -> dict:
     """Name -> scenario with the exact top span at :data:`SEGMENT_LENGTH`."""
-    if quick:
-        chosen = {
-            "paper-fig6 to 30 s": load_scenario("paper-fig6").replace("output", t_end=30.0),
-            "ci-short-lowering": load_scenario(SUITES / "ci-short-lowering.toml"),
-        }
-    else:
-        chosen = {name: load_scenario(name) for name in PRESETS}
-        chosen |= {name: load_scenario(SUITES / f"{name}.toml") for name in CI_CASES}
+    chosen = presets_and_ci_cases(quick)
     return {
         name: s.replace(
             "lumped", backend="exudyn", segment_length=SEGMENT_LENGTH, top_segment="exact"

@@ -16,25 +16,14 @@ beside it.
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from bench_lumped import agreement
-from common import measure, row
+from common import measure, presets_and_ci_cases, row
 
 from hoist import galerkin
 from hoist.core.overrides import CONVERGED_STEP, compared_settings
-from hoist.core.scenario import GalerkinSettings, load_scenario
+from hoist.core.scenario import GalerkinSettings
 
-SUITES = Path(__file__).resolve().parents[1] / "validate" / "suites"
-PRESETS = ("paper-fig6", "paper-fig7", "paper-fig9", "paper-fig13", "paper-fig14")
-CI_CASES = (
-    "ci-fig6-first-passage",
-    "ci-short-lowering",
-    "ci-short-asymmetric",
-    "ci-short-hoisting",
-    "ci-short-s-curve",
-    "ci-pybullet-short",
-)
 #: the steps measured, s (each divides the 10 ms output interval)
 STEPS = (0.005, 0.0025, CONVERGED_STEP, 0.001)
 #: the step of the reference run, s: second order, so 0.25 ms is about 400 times more
@@ -48,14 +37,7 @@ BOUND = 0.0009
 
 def cases(quick: bool) -> dict:
     """Name -> the compared scenario (the Galerkin settings ``hoist validate`` runs)."""
-    if quick:
-        chosen = {
-            "paper-fig6 to 30 s": load_scenario("paper-fig6").replace("output", t_end=30.0),
-            "ci-short-lowering": load_scenario(SUITES / "ci-short-lowering.toml"),
-        }
-    else:
-        chosen = {name: load_scenario(name) for name in PRESETS}
-        chosen |= {name: load_scenario(SUITES / f"{name}.toml") for name in CI_CASES}
+    chosen = presets_and_ci_cases(quick)
     return {name: compared_settings(s) for name, s in chosen.items()}
 
 

@@ -6,7 +6,34 @@ import os
 import statistics
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
+
+SUITES = Path(__file__).resolve().parents[1] / "validate" / "suites"
+PRESETS = ("paper-fig6", "paper-fig7", "paper-fig9", "paper-fig13", "paper-fig14")
+#: the scenarios of the CI tier (the PyBullet one run on Exudyn where a bench says so)
+CI_CASES = (
+    "ci-fig6-first-passage",
+    "ci-short-lowering",
+    "ci-short-asymmetric",
+    "ci-short-hoisting",
+    "ci-short-s-curve",
+    "ci-pybullet-short",
+)
+
+
+def presets_and_ci_cases(quick: bool) -> dict:
+    """Name -> scenario of the paper presets and the CI cases, or with ``quick`` two short
+    ones (the Fig. 6 case to 30 s and the 200 m CI shaft)."""
+    from hoist.core.scenario import load_scenario
+
+    if quick:
+        return {
+            "paper-fig6 to 30 s": load_scenario("paper-fig6").replace("output", t_end=30.0),
+            "ci-short-lowering": load_scenario(SUITES / "ci-short-lowering.toml"),
+        }
+    chosen = {name: load_scenario(name) for name in PRESETS}
+    return chosen | {name: load_scenario(SUITES / f"{name}.toml") for name in CI_CASES}
 
 
 def cpu_seconds() -> float:

@@ -20,9 +20,9 @@ variant of one case and prints the model-form term with its uncertainty:
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 import numpy as np
+from common import SUITES
 
 import hoist
 import hoist.lumped.model as chain_model
@@ -31,8 +31,6 @@ from hoist.core.overrides import compared_settings
 from hoist.galerkin.model import end_mass_matrix
 from hoist.validate.convergence import STUDIED
 from hoist.validate.convergence.numerics import _distance
-
-SUITES = Path(__file__).resolve().parents[1] / "validate" / "suites"
 
 
 def model_form(scenario):

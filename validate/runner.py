@@ -258,6 +258,10 @@ def _run_and_compare(
                 'nothing stated: V&V 20 is stated for pairs "models" and "reference" (the '
                 "Galerkin run against the data)"
             )
+    if study is not None:
+        # the levels' full histories served the statement's u_num; a suite keeps every
+        # case's Validation, which would otherwise hold all of them
+        study.histories = {}
     return Validation(
         scenario,
         results,

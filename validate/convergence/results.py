@@ -86,7 +86,7 @@ class ConvergenceStudy:
     histories : dict of str to list
         By family, each level's (level, TimeHistory, compared): what
         :func:`~hoist.validate.convergence.quantities.quantity_uncertainties` evaluates
-        other quantities on.
+        other quantities on (emptied once the validation has used them).
     """
 
     rows: list[ConvergenceRow]
