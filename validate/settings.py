@@ -58,9 +58,14 @@ def check_settings(scenario: Scenario) -> None:
     dx_key, dx = "lumped.segment_length", scenario.lumped.segment_length
     if "segment_length" in compared:
         dx_key, dx = "validate.lumped.segment_length", compared["segment_length"]
-    steps = (
-        [("validate.lumped.time_step", compared["time_step"])] if "time_step" in compared else []
-    )
+    # the compared steps set by [validate.lumped] and [validate.galerkin] (a derived
+    # step divides output.dt by construction)
+    given = {"lumped": compared, "galerkin": v.galerkin.changes()}
+    steps = [
+        (f"validate.{model}.time_step", changes["time_step"])
+        for model, changes in given.items()
+        if "time_step" in changes
+    ]
     steps += [("validate.convergence_time_steps", h) for h in v.convergence_time_steps]
     steps += [
         ("validate.convergence_galerkin_time_steps", h) for h in v.convergence_galerkin_time_steps

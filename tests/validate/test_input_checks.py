@@ -250,6 +250,8 @@ def test_suite_case_must_be_tables(tmp_path):
         ({"lowpass_hz": 50.0}, "validate.lowpass_hz"),
         ({"convergence_time_steps": [0.003]}, "validate.convergence_time_steps"),
         ({"convergence_time_steps": [0.02]}, "validate.convergence_time_steps"),
+        ({"convergence_galerkin_time_steps": [0.003]}, "validate.convergence_galerkin_time_steps"),
+        ({"galerkin": {"time_step": 0.003}}, "validate.galerkin.time_step"),
         ({"lumped": {"segment_length": 0.3}}, "validate.lumped.segment_length"),
         ({"lumped": {"time_step": 0.003}}, "validate.lumped.time_step"),
     ],
