@@ -15,6 +15,7 @@ variant of one case and prints the model-form term with its uncertainty:
 
     python benchmarks/model_form.py                      # ci-short-lowering, every variant
     python benchmarks/model_form.py --case paper-fig6 --only ea
+    python benchmarks/model_form.py --no-excitation --only ea   # the drive alone
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ import hoist
 import hoist.lumped.model as chain_model
 from hoist import galerkin
 from hoist.core.overrides import compared_settings
+from hoist.core.scenario import Excitation
 from hoist.galerkin.model import end_mass_matrix
 from hoist.validate.convergence import STUDIED
 from hoist.validate.convergence.numerics import _distance
@@ -69,11 +71,16 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--case", default="ci-short-lowering", help="preset or CI case name")
     parser.add_argument(
+        "--no-excitation", action="store_true", help="the case without its head excitations"
+    )
+    parser.add_argument(
         "--only", choices=("ea", "damping", "lever", "floor", "stretch"), action="append"
     )
     args = parser.parse_args()
     path = SUITES / f"{args.case}.toml"
     base = hoist.load_scenario(path if path.is_file() else args.case)
+    if args.no_excitation:
+        base = base.replace(excitation=tuple(Excitation(kind="none", index=i) for i in range(2)))
     only = set(args.only or ("ea", "damping", "lever", "floor", "stretch"))
     if "ea" in only:
         for factor in (1.0, 2.0, 4.0, 8.0):
