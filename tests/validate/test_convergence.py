@@ -339,3 +339,32 @@ def test_budget_of_a_short_case_adds_up_and_galerkin_h_is_second_order():
     form = budget.model_form
     assert form.estimated and "lumped-dx-exact" in form.how
     assert budget.distance <= budget.total + form.difference + form.uncertainty
+
+
+def test_levels_are_derived_where_the_file_gives_none(scenario):
+    """Empty refinement lists: step levels are the smallest steps dividing output.dt at
+    least 2 and 5 times the compared one (the presets' own lists for 1 and 2 ms), the
+    exact top segment's levels 20, 10, 5 times dx, whole segments 4 and 2 times dx only
+    where they tile the start; so every own scenario gets a judgeable budget. Fails if a
+    derived level does not divide output.dt or a family is left without levels."""
+    from hoist.validate.convergence import _lumped_levels
+    from hoist.validate.convergence.levels import _galerkin_levels, coarser_steps
+
+    assert coarser_steps(0.01, 0.002) == (0.01, 0.005)
+    assert coarser_steps(0.01, 0.001) == (0.005, 0.002)
+    assert coarser_steps(0.01, 0.005) == (0.01,)
+    bare = scenario.replace(
+        "validate",
+        convergence_segment_lengths=(),
+        convergence_exact_segment_lengths=(),
+        convergence_time_steps=(),
+        convergence_galerkin_time_steps=(),
+    ).replace("lumped", top_segment="whole", segment_length=1.0, time_step=0.002)
+    lumped = _lumped_levels(bare, None, [])
+    levels = {f: sorted(lv for fam, lv, _ in lumped if fam == f) for f, *_ in lumped}
+    assert levels["lumped-dx-exact"] == [5.0, 10.0, 20.0]
+    assert levels["lumped-dt"] == [0.002, 0.005, 0.01]
+    assert levels["lumped-dx"] == [1.0]  # 2 m and 4 m do not tile the paper's 1 m start
+    galerkin = _galerkin_levels(bare, None, [])
+    steps = sorted(lv for fam, lv, _ in galerkin if fam == "galerkin-h")
+    assert steps == [bare.galerkin.time_step, 0.005, 0.01]

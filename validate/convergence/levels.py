@@ -48,11 +48,6 @@ def coarser_steps(output_dt: float, step: float) -> tuple[float, ...]:
     return tuple(sorted(set(found), reverse=True))
 
 
-def _levels_or_derived(given: tuple[float, ...], derived: tuple[float, ...]) -> tuple:
-    """A family's levels: those of the file, or, where it gives none, the derived ones."""
-    return given if given else derived
-
-
 def _galerkin_levels(
     scenario: Scenario, as_specified: Scenario | None, notes: list[str]
 ) -> list[tuple[str, float, dict | None]]:
@@ -76,9 +71,8 @@ def _galerkin_levels(
         for n in levels:
             same = basis == g.basis and n == g.modes
             plan.append((f"galerkin-{basis}", n, None if same else {"modes": n, "basis": basis}))
-    steps = _levels_or_derived(
-        v.convergence_galerkin_time_steps, coarser_steps(scenario.output.dt, g.time_step)
-    )
+    # a family's levels: the file's, or, where it gives none, derived from the scenario
+    steps = v.convergence_galerkin_time_steps or coarser_steps(scenario.output.dt, g.time_step)
     for h in sorted(set(steps) | {g.time_step}, reverse=True):
         plan.append(("galerkin-h", h, None if h == g.time_step else {"time_step": h}))
     return plan
@@ -97,16 +91,14 @@ def _lumped_levels(
     """
     lump, v = scenario.lumped, scenario.validate
     dx = lump.segment_length
-    exact_lengths = _levels_or_derived(
-        v.convergence_exact_segment_lengths, tuple(r * dx for r in EXACT_SEGMENT_RATIOS)
+    # a family's levels: the file's, or, where it gives none, derived from the scenario
+    exact_lengths = v.convergence_exact_segment_lengths or tuple(
+        r * dx for r in EXACT_SEGMENT_RATIOS
     )
-    whole_lengths = _levels_or_derived(
-        v.convergence_segment_lengths,
-        tuple(r * dx for r in WHOLE_SEGMENT_RATIOS if segment_tiles(scenario, r * dx)),
+    whole_lengths = v.convergence_segment_lengths or tuple(
+        r * dx for r in WHOLE_SEGMENT_RATIOS if segment_tiles(scenario, r * dx)
     )
-    steps = _levels_or_derived(
-        v.convergence_time_steps, coarser_steps(scenario.output.dt, lump.time_step)
-    )
+    steps = v.convergence_time_steps or coarser_steps(scenario.output.dt, lump.time_step)
     exact_family = lump.top_segment == "whole"
     plan: list[tuple[str, float, dict | None]] = []
     for family, key, values in (
