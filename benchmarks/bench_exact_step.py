@@ -13,10 +13,8 @@ smaller is the default of whole segments (``lumped.time_step``), the exact top's
 
 from __future__ import annotations
 
-import argparse
-
 from bench_lumped import agreement
-from common import converged_galerkin, measure, presets_and_ci_cases, row
+from common import converged_galerkin, measure, presets_and_ci_cases, print_rows, row
 
 from hoist import lumped
 from hoist.core.scenario import LumpedSettings
@@ -77,13 +75,5 @@ def run(quick: bool) -> list[dict]:
     return rows
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="two short cases")
-    args = parser.parse_args()
-    for r in run(args.quick):
-        print(f"{r['name']}: CPU {r['cpu_s']:.1f} s; {r['accuracy']}; met: {r['met']}")
-
-
 if __name__ == "__main__":
-    main()
+    print_rows(run, __doc__)

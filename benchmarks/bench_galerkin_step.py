@@ -15,10 +15,8 @@ beside it.
 
 from __future__ import annotations
 
-import argparse
-
 from bench_lumped import agreement
-from common import measure, presets_and_ci_cases, row
+from common import measure, presets_and_ci_cases, print_rows, row
 
 from hoist import galerkin
 from hoist.core.overrides import CONVERGED_STEP, compared_settings
@@ -80,13 +78,5 @@ def run(quick: bool) -> list[dict]:
     return rows
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="two short cases")
-    args = parser.parse_args()
-    for r in run(args.quick):
-        print(f"{r['name']}: CPU {r['cpu_s']:.1f} s; {r['accuracy']}; met: {r['met']}")
-
-
 if __name__ == "__main__":
-    main()
+    print_rows(run, __doc__)

@@ -91,3 +91,14 @@ def converged_galerkin(scenario):
     return galerkin.simulate(
         scenario.replace("galerkin", basis="enriched", damping_model="material", time_step=0.001)
     )
+
+
+def print_rows(run: Callable[[bool], list[dict]], doc: str) -> None:
+    """The command line of a benchmark module run on its own: ``--quick``, then one line
+    per row of ``run(quick)``."""
+    import argparse
+
+    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="two short cases")
+    for r in run(parser.parse_args().quick):
+        print(f"{r['name']}: CPU {r['cpu_s']:.1f} s; {r['accuracy']}; met: {r['met']}")

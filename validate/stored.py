@@ -18,6 +18,7 @@ from hoist.core.models import MODEL_INFO
 from hoist.core.provenance import (
     Difference,
     allowed,
+    also_differs,
     check_imported,
     differences,
     is_imported,
@@ -89,8 +90,7 @@ def check_stored(
         found = differences(record, scenario, section, model)
         refused = [d for d in found if not allowed(d.key, allow)]
         if refused:
-            others = ", ".join(d.key for d in refused[1:])
-            more = f" (it differs also at {others})" if others else ""
+            more = also_differs(refused)
             raise HoistError(
                 f"{what}: its run differs: {refused[0].key} = {shown(refused[0].stored)}, "
                 f"this comparison has {shown(refused[0].compared)}{more}; "

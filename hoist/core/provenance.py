@@ -179,6 +179,13 @@ def import_record(
     }
 
 
+def also_differs(found: list[Difference]) -> str:
+    """The keys after the first of ``found``, for a message naming the first:
+    " (it differs also at k2, k3)", or "" when there are none."""
+    others = ", ".join(d.key for d in found[1:])
+    return f" (it differs also at {others})" if others else ""
+
+
 def check_imported(meta: dict[str, Any], what: str, scenario: Scenario) -> None:
     """An imported result's own rule: it carries its whole import record
     (:data:`IMPORT_RECORD`) and stands for that import only.
@@ -214,8 +221,7 @@ def check_imported(meta: dict[str, Any], what: str, scenario: Scenario) -> None:
         return
     found = differences(provenance["scenario"], scenario, None, "import")
     if found:
-        others = ", ".join(d.key for d in found[1:])
-        more = f" (it differs also at {others})" if others else ""
+        more = also_differs(found)
         raise HoistError(
             f"{what}: it was imported for another scenario: {found[0].key} = "
             f"{shown(found[0].stored)} in the import's, {shown(found[0].compared)} in this "
